@@ -102,6 +102,25 @@ def _replace_hip_by_spherical(urdf_model: pin.Model) -> pin.Model:
     return model
 
 
+MIMIC_SCALING = -1.0
+"""Each mass pair's secondary joint moves as ``MIMIC_SCALING`` × its primary (mirror)."""
+
+
+def unmimicked_model(parameters: RmpParameters, *, with_deck: bool = True) -> pin.Model:
+    """Steps 1–2 of the module docstring: the model before its mass pairs become mimics.
+
+    :func:`build_pinocchio_model` finishes it; the compiled kernel
+    (:mod:`rmp_pin.kernel`) rebuilds the same model from this one, joint by joint.
+    """
+    p = parameters
+    if with_deck:
+        urdf_model = pin.buildModelFromXML(generate_urdf(p), pin.JointModelFreeFlyer(), False)
+    else:
+        urdf_model = pin.buildModelFromXML(generate_urdf(p), False)
+    urdf_model.gravity = pin.Motion(np.array([0.0, 0.0, -p.gravity_mps2]), np.zeros(3))
+    return _replace_hip_by_spherical(urdf_model)
+
+
 def build_pinocchio_model(
     parameters: RmpParameters | None = None, *, with_deck: bool = True
 ) -> pin.Model:
@@ -113,15 +132,10 @@ def build_pinocchio_model(
             configuration-space operations such as ``pin.integrate``).
     """
     p = parameters or RmpParameters()
-    if with_deck:
-        urdf_model = pin.buildModelFromXML(generate_urdf(p), pin.JointModelFreeFlyer(), False)
-    else:
-        urdf_model = pin.buildModelFromXML(generate_urdf(p), False)
-    urdf_model.gravity = pin.Motion(np.array([0.0, 0.0, -p.gravity_mps2]), np.zeros(3))
-    model = _replace_hip_by_spherical(urdf_model)
+    model = unmimicked_model(p, with_deck=with_deck)
     for primary, secondary, _ in MASS_PAIRS:
         model = pin.transformJointIntoMimic(
-            model, model.getJointId(primary), model.getJointId(secondary), -1.0, 0.0
+            model, model.getJointId(primary), model.getJointId(secondary), MIMIC_SCALING, 0.0
         )
     hip = model.joints[model.getJointId(HIP_SPHERICAL)]
     model.armature[hip.idx_v : hip.idx_v + 3] = p.hip_rotor_inertia_kgm2

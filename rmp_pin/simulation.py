@@ -35,9 +35,14 @@ from rmp_pin.deck_motion import DeckMotion, DeckState
 from rmp_pin.dynamics import forward_dynamics_full, person_acceleration_full
 from rmp_pin.exceptions import ParameterError, SimulationError
 from rmp_pin.integrators import Integrator, Rk4
+from rmp_pin.kernel import CompiledDynamics, compiled_dynamics
 from rmp_pin.mii import Event, MiiDetector, StepInfo, events_frame
 from rmp_pin.model import NQ_DECK, NQ_PERSON, NV_DECK, NV_PERSON, RmpModel
 from rmp_pin.trial import Trial, timeseries_frame
+
+
+DYNAMICS_ROUTES = ("compiled", "python")
+"""Values of :attr:`SimulationSettings.dynamics`."""
 
 
 @dataclass(frozen=True)
@@ -49,12 +54,25 @@ class SimulationSettings:
         integrator: Integrator between control instants (default: RK4, 0.01-s step —
             one step per control period; ``Rk4(step_s=0.005)`` or
             ``CashKarp45()`` for tighter accuracy).
+        dynamics: ``"compiled"`` (default): with the fixed-step :class:`Rk4` and no
+            ``disturbance``, each period's dynamics and RK4 stages run in one call to
+            the compiled kernel (:mod:`rmp_pin.kernel`; same arithmetic, ~2× faster
+            trials); otherwise, and with ``"python"``, they run in Python
+            (:mod:`rmp_pin.dynamics`, :mod:`rmp_pin.integrators`).
     """
 
     control_period_s: float = 0.01
     integrator: Integrator = field(default_factory=lambda: Rk4(step_s=0.01))
+    dynamics: str = "compiled"
 
     def __post_init__(self) -> None:
+        if self.dynamics not in DYNAMICS_ROUTES:
+            raise ParameterError(
+                "dynamics",
+                self.dynamics,
+                " or ".join(repr(r) for r in DYNAMICS_ROUTES),
+                "SimulationSettings",
+            )
         if not (1e-4 <= self.control_period_s <= 0.1):
             raise ParameterError(
                 "control_period_s",
@@ -68,6 +86,7 @@ class SimulationSettings:
         return {
             "control_period_s": self.control_period_s,
             "integrator": self.integrator.describe(),
+            "dynamics": self.dynamics,
         }
 
 
@@ -204,6 +223,17 @@ def simulate(
         )
     spacing, count = _grid(period, n_ticks, settings.integrator)
     sampler = _DeckSampler(deck_motion, t0, spacing, count)
+    # The compiled route: per period one kernel call for the recorded row's dynamics and
+    # one for the RK4 steps, on the deck samples handed over once (tick k is sample
+    # ``stride·k`` of the half-step grid).
+    kernel: CompiledDynamics | None = None
+    integrator = settings.integrator
+    stride, n_sub, h_sub = 0, 0, 0.0
+    if settings.dynamics == "compiled" and isinstance(integrator, Rk4) and disturbance is None:
+        kernel = compiled_dynamics(rmp)
+        kernel.set_deck(sampler.q, sampler.v, sampler.a)
+        n_sub = integrator.steps_for(period)
+        stride, h_sub = 2 * n_sub, period / n_sub
 
     q_upright = rmp.neutral_person_configuration()
     if initial_state is None:
@@ -249,10 +279,15 @@ def simulate(
                     f"controller {controller.name!r} returned tau={tau_held!r} "
                     f"at t = {t:.3f} s: expected 9 finite values"
                 )
-            q_full, v_full, a_deck = full_state(t, q, v)
-            dyn = forward_dynamics_full(rmp, q_full, v_full, a_deck, applied(t))
-            first_acceleration: NDArray[np.float64] | None = dyn.acceleration
-            wrench = dyn.wrench_deck_on_foot
+            first_acceleration: NDArray[np.float64] | None
+            if kernel is None:
+                q_full, v_full, a_deck = full_state(t, q, v)
+                dyn = forward_dynamics_full(rmp, q_full, v_full, a_deck, applied(t))
+                first_acceleration, wrench = dyn.acceleration, dyn.wrench_deck_on_foot
+                q_deck = q_full[:NQ_DECK]
+            else:
+                first_acceleration, wrench = kernel.dynamics(stride * k, q, v, tau_held)
+                q_deck = sampler.q[stride * k]
             cop = centre_of_pressure(wrench)
             rows.append(
                 np.concatenate(
@@ -266,7 +301,7 @@ def simulate(
                         cop,
                         wrench,
                         tau_held,
-                        q_full[:7],
+                        q_deck,
                     ]
                 )
             )
@@ -291,7 +326,10 @@ def simulate(
                     first_acceleration = None
             if k == n_ticks:
                 break
-            q, v = advance(rmp, accel, t, q, v, period, first_acceleration)
+            if kernel is None:
+                q, v = advance(rmp, accel, t, q, v, period, first_acceleration)
+            else:
+                q, v = kernel.rk4(stride * k, n_sub, h_sub, q, v, tau_held, first_acceleration)
             if not math.isfinite(sum(q.tolist()) + sum(v.tolist())):
                 raise SimulationError(
                     f"the state became non-finite at t = {t + period:.3f} s; "
@@ -319,4 +357,4 @@ def simulate(
     )
 
 
-__all__ = ["SimulationSettings", "simulate"]
+__all__ = ["DYNAMICS_ROUTES", "SimulationSettings", "simulate"]

@@ -1,0 +1,48 @@
+"""Build of rmp-pin's compiled kernel; everything else is in pyproject.toml.
+
+The extension ``_rmp_pin_kernel`` (source ``rmp_pin/_kernel.cpp``, wrapped by
+:mod:`rmp_pin.kernel`) is a top-level module, not ``rmp_pin._kernel``: tests run from a
+source checkout import ``rmp_pin`` from the checkout, which has no compiled file, and
+still find the installed kernel. It uses Pinocchio's C++ headers (from the ``libpinocchio`` wheel, a build
+requirement) header-only, with Eigen's (``cmeel-eigen``) and Boost's (``cmeel-boost``):
+nothing is linked against the ``pin`` wheel installed at run time.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+from pybind11.setup_helpers import Pybind11Extension, build_ext
+from setuptools import setup
+
+
+def _cmeel_include() -> str:
+    """``cmeel.prefix/include`` of the build environment (where libpinocchio put its headers)."""
+    for entry in sys.path:
+        include = os.path.join(entry, "cmeel.prefix", "include")
+        if os.path.isfile(os.path.join(include, "pinocchio", "multibody.hpp")):
+            return include
+    raise RuntimeError(
+        "rmp-pin's build needs Pinocchio's C++ headers (the libpinocchio wheel, a build "
+        "requirement in pyproject.toml); none was found on sys.path"
+    )
+
+
+include = _cmeel_include()
+kernel = Pybind11Extension(
+    "_rmp_pin_kernel",
+    ["rmp_pin/_kernel.cpp"],
+    include_dirs=[include, os.path.join(include, "eigen3")],
+    # The definitions Pinocchio's CMake package exports for its headers (a 25-joint variant).
+    define_macros=[
+        ("BOOST_MPL_LIMIT_LIST_SIZE", "30"),
+        ("BOOST_MPL_LIMIT_VECTOR_SIZE", "30"),
+        ("BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", None),
+        ("BOOST_FUSION_INVOKE_MAX_ARITY", "12"),
+    ],
+    cxx_std=17,
+    extra_compile_args=["-O2", "-g0"],
+)
+
+setup(ext_modules=[kernel], cmdclass={"build_ext": build_ext})
