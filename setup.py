@@ -3,9 +3,10 @@
 The extension ``_rmp_pin_kernel`` (source ``rmp_pin/_kernel.cpp``, wrapped by
 :mod:`rmp_pin.kernel`) is a top-level module, not ``rmp_pin._kernel``: tests run from a
 source checkout import ``rmp_pin`` from the checkout, which has no compiled file, and
-still find the installed kernel. It uses Pinocchio's C++ headers (from the ``libpinocchio`` wheel, a build
-requirement) header-only, with Eigen's (``cmeel-eigen``) and Boost's (``cmeel-boost``):
-nothing is linked against the ``pin`` wheel installed at run time.
+still find the installed kernel. It uses Pinocchio's C++ headers (from the
+``libpinocchio`` wheel, a build requirement) header-only, with Eigen's (``cmeel-eigen``)
+and Boost's (``cmeel-boost``): nothing is linked against the ``pin`` wheel installed at
+run time.
 """
 
 from __future__ import annotations

@@ -1,8 +1,13 @@
 """Wall time of 300-s trials on the built-in sea, as multiples of real time, with a profile.
 
-Run: ``python benchmarks/bench_trial.py [--duration 300] [--profile]``. Pins BLAS to one
-thread so the figure is for one core. Issue target: the RMP with the ankle/hip controller
-at least 100× real time (300 s simulated in 3 s or less).
+Run: ``python benchmarks/bench_trial.py [--duration 300] [--profile]
+[--dynamics compiled,python] [--repeat 3]``. Pins BLAS to one thread so the figure is for one core.
+Issue target: the RMP with the ankle/hip controller at least 100× real time (300 s
+simulated in 3 s or less). Each setup runs through both dynamics routes
+(:attr:`rmp_pin.simulation.SimulationSettings.dynamics`) in the same run, so their ratio
+is measured on one machine state (runs alternate between the routes); the best and the
+median of ``--repeat`` runs are printed, since this machine's speed drifts between runs;
+the MII counts of the two routes are printed side by side.
 """
 
 from __future__ import annotations
@@ -16,9 +21,11 @@ import argparse
 import cProfile
 import io
 import pstats
+import statistics
 import time
 
 from rmp_pin.presets import default_sea_deck_motion
+from rmp_pin.simulation import SimulationSettings
 from validation.trials import run_trial
 
 
@@ -47,7 +54,10 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=300.0)
     parser.add_argument("--profile", action="store_true", help="print where the time goes")
     parser.add_argument("--setups", default="rmp:vmc,ip:vmc,rmp:pd")
+    parser.add_argument("--dynamics", default="compiled,python", help="routes to time")
+    parser.add_argument("--repeat", type=int, default=3, help="runs per setup and route")
     args = parser.parse_args()
+    routes = args.dynamics.split(",")
     deck = default_sea_deck_motion(90.0, duration_s=args.duration)
     print(f"{args.duration:.0f}-s trial on the built-in sea (Hs 3 m, stance 90°), one core")
     print(
@@ -55,27 +65,53 @@ def main() -> None:
         " (3.84 µs in a fast phase of this machine; it has run up to 1.6× slower)"
     )
     print("(CPU time is this process's alone: on a busy machine it is the fairer figure)")
+    print(f"(each row: {args.repeat} runs, alternating the routes; best and median CPU time)")
     print(
-        f"{'model':6} {'controller':10} {'wall [s]':>9} {'× real (wall)':>14} "
-        f"{'CPU [s]':>8} {'× real (CPU)':>13} {'MIIs':>5}"
+        f"{'model':6} {'controller':10} {'dynamics':9} {'best CPU [s]':>12} "
+        f"{'× real (best)':>14} {'× real (median)':>16} {'× real (wall, best)':>20} {'MIIs':>5}"
     )
     for item in args.setups.split(","):
         model, controller = item.split(":")
-        run_trial(deck, model=model, controller=controller, duration_s=5.0)  # warm-up
-        start, start_cpu = time.perf_counter(), time.process_time()
-        trial = run_trial(deck, model=model, controller=controller, duration_s=args.duration)
-        wall = time.perf_counter() - start
-        cpu = time.process_time() - start_cpu
-        mii = trial.summary()["mii_count"]
-        print(
-            f"{model:6} {controller:10} {wall:9.2f} {args.duration / wall:14.1f} "
-            f"{cpu:8.2f} {args.duration / cpu:13.1f} {mii:5d}"
-        )
+        cpu_by_route: dict[str, float] = {}
+        runs: dict[str, list[tuple[float, float, int]]] = {route: [] for route in routes}
+        for route in routes:  # warm-up: imports, first kernel
+            settings = SimulationSettings(dynamics=route)
+            run_trial(deck, model=model, controller=controller, duration_s=5.0, settings=settings)
+        for _ in range(args.repeat):
+            for route in routes:
+                start, start_cpu = time.perf_counter(), time.process_time()
+                trial = run_trial(
+                    deck,
+                    model=model,
+                    controller=controller,
+                    duration_s=args.duration,
+                    settings=SimulationSettings(dynamics=route),
+                )
+                wall = time.perf_counter() - start
+                cpu = time.process_time() - start_cpu
+                runs[route].append((cpu, wall, int(trial.summary()["mii_count"])))
+        for route in routes:
+            cpus = sorted(cpu for cpu, _, _ in runs[route])
+            best = cpu_by_route[route] = cpus[0]
+            best_wall = min(wall for _, wall, _ in runs[route])
+            miis = sorted({mii for _, _, mii in runs[route]})
+            print(
+                f"{model:6} {controller:10} {route:9} {best:12.2f} "
+                f"{args.duration / best:14.1f} {args.duration / statistics.median(cpus):16.1f} "
+                f"{args.duration / best_wall:20.1f} {','.join(map(str, miis)):>5}"
+            )
+        if "compiled" in cpu_by_route and "python" in cpu_by_route:
+            ratio = cpu_by_route["python"] / cpu_by_route["compiled"]
+            print(f"{'':17} compiled route {ratio:.2f}× faster (best CPU times)")
         if args.profile:
             profile = cProfile.Profile()
             profile.enable()
             run_trial(
-                deck, model=model, controller=controller, duration_s=min(60.0, args.duration)
+                deck,
+                model=model,
+                controller=controller,
+                duration_s=min(60.0, args.duration),
+                settings=SimulationSettings(dynamics=routes[0]),
             )
             profile.disable()
             out = io.StringIO()

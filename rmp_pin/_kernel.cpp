@@ -14,6 +14,7 @@
 // [linear, angular].
 
 #include <pinocchio/multibody.hpp>
+#include <pinocchio/algorithm/center-of-mass.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/joint-configuration.hpp>
 #include <pinocchio/algorithm/model.hpp>
@@ -100,10 +101,14 @@ class Kernel {
       : model_(build_model(joints, mimics, gravity, armature)),
         person_model_(build_model(person_joints, person_mimics, gravity, person_armature)),
         data_(model_),
+        com_data_(model_),
         person_data_(person_model_),
         q_full_(Vec::Zero(kNqDeck + kNqPerson)),
         v_full_(Vec::Zero(kNvDeck + kNvPerson)),
-        a_full_(Vec::Zero(kNvDeck + kNvPerson)) {
+        a_full_(Vec::Zero(kNvDeck + kNvPerson)),
+        q_com_(Vec::Zero(kNqDeck + kNqPerson)),
+        v_com_(Vec::Zero(kNvDeck + kNvPerson)) {
+    q_com_[6] = 1.0;  // identity deck quaternion (x, y, z, w)
     if (model_.nq != kNqDeck + kNqPerson || model_.nv != kNvDeck + kNvPerson ||
         person_model_.nq != kNqPerson || person_model_.nv != kNvPerson) {
       throw std::invalid_argument("rmp_pin._kernel: unexpected model size");
@@ -135,6 +140,19 @@ class Kernel {
     Vec wrench = data_.tau.head<kNvDeck>() +
                  data_.M.topRightCorner<kNvDeck, kNvPerson>() * a_p;
     return {std::move(a_p), std::move(wrench)};
+  }
+
+  // (COM position, COM velocity) relative to the foot frame, as balance.com_in_foot: the
+  // whole model's centre of mass with the deck frame at the origin, at rest.
+  std::tuple<Eigen::Vector3d, Eigen::Vector3d> com(const Eigen::Ref<const Vec>& q,
+                                                   const Eigen::Ref<const Vec>& v) {
+    if (q.size() != kNqPerson || v.size() != kNvPerson) {
+      throw std::invalid_argument("rmp_pin._kernel: q_person (10), v_person (9)");
+    }
+    q_com_.tail<kNqPerson>() = q;
+    v_com_.tail<kNvPerson>() = v;
+    pinocchio::centerOfMass(model_, com_data_, q_com_, v_com_);
+    return {com_data_.com[0], com_data_.vcom[0]};
   }
 
   // n_sub RK4 steps of h from deck sample i0 (samples on the half-step grid); a1 is the
@@ -255,8 +273,9 @@ class Kernel {
   Model model_;
   Model person_model_;
   Data data_;
+  Data com_data_;
   Data person_data_;
-  Vec q_full_, v_full_, a_full_;
+  Vec q_full_, v_full_, a_full_, q_com_, v_com_;
   RowMatrix deck_q_, deck_v_, deck_a_;
 };
 
@@ -266,7 +285,7 @@ PYBIND11_MODULE(_rmp_pin_kernel, m) {
   m.doc() = "One control period of the RMP's dynamics in compiled code (see rmp_pin.kernel).";
   m.attr("PINOCCHIO_VERSION") = PINOCCHIO_VERSION;
   // Bumped whenever this module's interface changes: rmp_pin.kernel refuses another.
-  m.attr("INTERFACE_VERSION") = 1;
+  m.attr("INTERFACE_VERSION") = 2;
   py::class_<Kernel>(m, "Kernel")
       .def(py::init<const std::vector<JointSpec>&, const std::vector<MimicSpec>&,
                     const std::vector<JointSpec>&, const std::vector<MimicSpec>&,
@@ -280,6 +299,7 @@ PYBIND11_MODULE(_rmp_pin_kernel, m) {
       .def("set_deck", &Kernel::set_deck, py::arg("q"), py::arg("v"), py::arg("a"))
       .def("dynamics", &Kernel::dynamics, py::arg("i"), py::arg("q"), py::arg("v"),
            py::arg("tau"))
+      .def("com", &Kernel::com, py::arg("q"), py::arg("v"))
       .def("rk4", &Kernel::rk4, py::arg("i0"), py::arg("n_sub"), py::arg("h"), py::arg("q"),
            py::arg("v"), py::arg("tau"), py::arg("a1") = py::none());
 }

@@ -62,13 +62,17 @@ class Observation:
         q_person: NDArray[np.float64],
         v_person: NDArray[np.float64],
         time_s: float | None = None,
+        com: ComState | None = None,
     ) -> Observation:
         """What a controller observes in this state: COM, apparent gravity and capture point.
 
         The simulation loop builds every observation this way; ``q_person`` and
-        ``v_person`` are copied. ``time_s`` defaults to the deck state's time.
+        ``v_person`` are copied. ``time_s`` defaults to the deck state's time; ``com``,
+        the COM in this state if the caller has it (the compiled kernel's), defaults to
+        :func:`~rmp_pin.balance.com_in_foot`.
         """
-        com = com_in_foot(rmp, q_person, v_person)
+        if com is None:
+            com = com_in_foot(rmp, q_person, v_person)
         g_app = apparent_gravity_in_foot(
             deck.rotation_foot_to_world,
             deck.velocity_foot_local,

@@ -6,7 +6,8 @@ four ``rnea`` + ``crba`` pairs of ~4 µs. :class:`CompiledDynamics` does the dyn
 the integration of a period in one call instead, with exactly the arithmetic of
 :func:`rmp_pin.dynamics.forward_dynamics_full` and :class:`rmp_pin.integrators.Rk4`
 (partitioned solve of eq. (3.48), RKMK stages, SO(3) ``dexpinv``): the C++ source,
-``rmp_pin/_kernel.cpp`` (built as the module ``_rmp_pin_kernel``), follows those two modules line for line.
+``rmp_pin/_kernel.cpp`` (built as the top-level module ``_rmp_pin_kernel``), follows
+those two modules line for line.
 
 The model is not re-derived: this module describes :func:`rmp_pin.model.unmimicked_model`
 joint by joint (kind, parent, placement, inertia), and the kernel rebuilds it with
@@ -24,31 +25,36 @@ Python path uses them.
 
 from __future__ import annotations
 
+import importlib
 from typing import Any
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
+from rmp_pin.balance import ComState, com_in_foot
 from rmp_pin.dynamics import forward_dynamics_full
 from rmp_pin.exceptions import SimulationError
 from rmp_pin.integrators import Rk4
 from rmp_pin.model import MIMIC_SCALING, RmpModel, unmimicked_model
 from rmp_pin.urdf import MASS_PAIRS
 
-INTERFACE_VERSION = 1
+INTERFACE_VERSION = 2
 """The version of ``_rmp_pin_kernel``'s interface this module speaks."""
 
 _kernel: Any
 try:  # built by setup.py at install time; top level, so a source checkout finds it too
-    import _rmp_pin_kernel as _kernel
+    _kernel = importlib.import_module("_rmp_pin_kernel")
 except ImportError as error:  # pragma: no cover - an install always builds it
     _kernel, _PROBLEM = None, f"it does not import: {error}"
 else:
     if _kernel.INTERFACE_VERSION != INTERFACE_VERSION:  # pragma: no cover - a stale build
-        _kernel, _PROBLEM = None, (
-            f"the installed build speaks interface {_kernel.INTERFACE_VERSION}, "
-            f"this checkout {INTERFACE_VERSION}"
+        _kernel, _PROBLEM = (
+            None,
+            (
+                f"the installed build speaks interface {_kernel.INTERFACE_VERSION}, "
+                f"this checkout {INTERFACE_VERSION}"
+            ),
         )
     else:
         _PROBLEM = ""
@@ -160,7 +166,10 @@ class CompiledDynamics:
 
         q_ref, v_ref = Rk4(step_s=h).advance(rmp, accel, 0.0, q_person, v_person, h)
         q_k, v_k = self.rk4(0, 1, h, q_person, v_person, tau)
+        com_k, com_ref = self.com(q_person, v_person), com_in_foot(rmp, q_person, v_person)
         for name, got, want in (
+            ("COM", com_k.position_com_in_foot, com_ref.position_com_in_foot),
+            ("COM velocity", com_k.velocity_com_in_foot, com_ref.velocity_com_in_foot),
             ("accelerations", a_k, ref.acceleration),
             ("foot wrench", w_k, ref.wrench_deck_on_foot),
             ("RK4 configuration", q_k, q_ref),
@@ -199,9 +208,14 @@ class CompiledDynamics:
         about the foot origin, ``[force, torque]``).
         """
         try:
-            return self._kernel.dynamics(i, q_person, v_person, tau)  # type: ignore[no-any-return]
+            return self._kernel.dynamics(i, q_person, v_person, tau)
         except RuntimeError as error:
             raise SimulationError(f"{error} at q = {q_person}") from error
+
+    def com(self, q_person: NDArray[np.float64], v_person: NDArray[np.float64]) -> ComState:
+        """COM position and velocity relative to the foot frame, as :func:`com_in_foot`."""
+        position, velocity = self._kernel.com(q_person, v_person)
+        return ComState(position, velocity)
 
     def rk4(
         self,
@@ -219,9 +233,7 @@ class CompiledDynamics:
         Returns the new ``(q_person, v_person)``.
         """
         try:
-            return self._kernel.rk4(  # type: ignore[no-any-return]
-                i0, steps, step_s, q_person, v_person, tau, first_acceleration
-            )
+            return self._kernel.rk4(i0, steps, step_s, q_person, v_person, tau, first_acceleration)
         except RuntimeError as error:
             raise SimulationError(f"{error} at q = {q_person}") from error
 
@@ -232,7 +244,7 @@ def compiled_dynamics(rmp: RmpModel) -> CompiledDynamics:
     if kernel is None:
         kernel = CompiledDynamics(rmp)
         rmp._compiled_dynamics = kernel  # type: ignore[attr-defined]
-    return kernel  # type: ignore[no-any-return]
+    return kernel
 
 
 __all__ = ["CompiledDynamics", "available", "compiled_dynamics", "describe_joints"]

@@ -40,7 +40,6 @@ from rmp_pin.mii import Event, MiiDetector, StepInfo, events_frame
 from rmp_pin.model import NQ_DECK, NQ_PERSON, NV_DECK, NV_PERSON, RmpModel
 from rmp_pin.trial import Trial, timeseries_frame
 
-
 DYNAMICS_ROUTES = ("compiled", "python")
 """Values of :attr:`SimulationSettings.dynamics`."""
 
@@ -150,6 +149,10 @@ class _DeckSampler:
         i = self.index(t)
         if i is None:
             return self.deck_motion.state(t)
+        return self.state_at(i)
+
+    def state_at(self, i: int) -> DeckState:
+        """The deck's state at sample ``i``."""
         return DeckState(
             self._times_list[i], self.position[i], self.rotation[i], self.v[i], self.a[i]
         )
@@ -267,8 +270,13 @@ def simulate(
     with threadpool_limits(limits=1, user_api="blas"):
         for k in range(n_ticks + 1):
             t = t0 + k * period
-            deck = deck_state(t)
-            obs = Observation.of_state(rmp, deck, q, v, t)
+            if kernel is None:
+                obs = Observation.of_state(rmp, deck_state(t), q, v, t)
+            else:
+                i_tick = stride * k
+                obs = Observation.of_state(
+                    rmp, sampler.state_at(i_tick), q, v, t, kernel.com(q, v)
+                )
             com, icp = obs.com, obs.capture_point_in_foot
             command: Command = step(obs, period)
             tau_held = np.asarray(command.tau, dtype=float)
@@ -286,8 +294,8 @@ def simulate(
                 first_acceleration, wrench = dyn.acceleration, dyn.wrench_deck_on_foot
                 q_deck = q_full[:NQ_DECK]
             else:
-                first_acceleration, wrench = kernel.dynamics(stride * k, q, v, tau_held)
-                q_deck = sampler.q[stride * k]
+                first_acceleration, wrench = kernel.dynamics(i_tick, q, v, tau_held)
+                q_deck = sampler.q[i_tick]
             cop = centre_of_pressure(wrench)
             rows.append(
                 np.concatenate(
@@ -329,7 +337,7 @@ def simulate(
             if kernel is None:
                 q, v = advance(rmp, accel, t, q, v, period, first_acceleration)
             else:
-                q, v = kernel.rk4(stride * k, n_sub, h_sub, q, v, tau_held, first_acceleration)
+                q, v = kernel.rk4(i_tick, n_sub, h_sub, q, v, tau_held, first_acceleration)
             if not math.isfinite(sum(q.tolist()) + sum(v.tolist())):
                 raise SimulationError(
                     f"the state became non-finite at t = {t + period:.3f} s; "

@@ -7,6 +7,7 @@ import pytest
 
 import rmp_pin.kernel as kernel_module
 from controllers.registry import make_setup
+from rmp_pin.balance import com_in_foot
 from rmp_pin.dynamics import forward_dynamics_full
 from rmp_pin.exceptions import ParameterError, SimulationError
 from rmp_pin.integrators import CashKarp45, Rk4
@@ -54,6 +55,23 @@ def test_dynamics_agree_with_the_python_route_at_random_states(model):
         worst_w = max(worst_w, np.max(np.abs(wrench - ref.wrench_deck_on_foot)) / scale_w)
     assert worst_a < 1e-12
     assert worst_w < 1e-12
+
+
+@pytest.mark.parametrize("model", ["rmp", "ip"])
+def test_the_com_agrees_with_com_in_foot(model):
+    rmp = make_setup(model, "vmc").rmp_model()
+    kernel = compiled_dynamics(rmp)
+    rng = np.random.default_rng(11)
+    for _ in range(10):
+        _, _, _, q_person, v_person = _random_state(rmp, rng)
+        got, want = kernel.com(q_person, v_person), com_in_foot(rmp, q_person, v_person)
+        assert np.allclose(got.position_com_in_foot, want.position_com_in_foot, atol=1e-14)
+        assert np.allclose(got.velocity_com_in_foot, want.velocity_com_in_foot, atol=1e-13)
+    # Upright at the setpoints, the mass pairs balance about the hip: the COM is the hip,
+    # straight above the foot origin at the COM height (0.87 m).
+    upright = kernel.com(rmp.neutral_person_configuration(), np.zeros(9))
+    expected = [0.0, 0.0, rmp.parameters.com_height_m]
+    assert np.allclose(upright.position_com_in_foot, expected, atol=1e-15)
 
 
 def test_one_period_of_rk4_substeps_agrees_with_the_python_integrator():
