@@ -4,8 +4,10 @@ Run: ``python benchmarks/bench_forward_dynamics.py [--calls 20000] [--repeats 7]
 
 Both are timed in the same run, on the same states (a six-DOF deck, a tilted, moving
 person): ``forward_dynamics`` (deck state → full ``q, v``, RNEA, CRBA, the partitioned
-solve, the foot wrench) and ``pin.rnea`` + ``pin.crba`` alone. Each figure is the best of
-``--repeats`` timings of ``--calls`` calls. Pins BLAS to one thread. Issue target: ratio ≤ 5.
+solve, the foot wrench), the compiled kernel's ``dynamics`` (the same in C++, one call
+from Python: the simulator's default route) and ``pin.rnea`` + ``pin.crba`` alone. Each
+figure is the best of ``--repeats`` timings of ``--calls`` calls. Pins BLAS to one thread.
+Issue target: ratio ≤ 5.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ from scipy.spatial.transform import Rotation
 
 from rmp_pin.deck_motion import DeckMotion
 from rmp_pin.dynamics import forward_dynamics, forward_dynamics_full, full_state
+from rmp_pin.kernel import CompiledDynamics
 from rmp_pin.model import NV_DECK, Q_ANKLE, Q_HIP, Q_MASSES, RmpModel
 from rmp_pin.ship_motion import RegularWaveShipMotion
 
@@ -62,11 +65,17 @@ def main() -> None:
     def ours() -> None:
         forward_dynamics(rmp, q_person, v_person, tau, deck)
 
-    for call in (bare, full, ours):  # warm-up
+    kernel = CompiledDynamics(rmp)
+    kernel.set_deck(q[None, :7], v[None, :NV_DECK], a[None, :NV_DECK])
+
+    def compiled() -> None:
+        kernel.dynamics(0, q_person, v_person, tau)
+
+    for call in (bare, full, ours, compiled):  # warm-up
         call()
     timings = {
         name: best_microseconds(call, args.calls, args.repeats)
-        for name, call in (("bare", bare), ("full", full), ("ours", ours))
+        for name, call in (("bare", bare), ("full", full), ("ours", ours), ("compiled", compiled))
     }
     print(
         f"best of {args.repeats} × {args.calls} calls, one BLAS thread, pinocchio "
@@ -76,6 +85,10 @@ def main() -> None:
     print(
         f"{'forward_dynamics_full':36} {timings['full']:8.2f} µs   "
         f"ratio {timings['full'] / timings['bare']:.2f}"
+    )
+    print(
+        f"{'kernel dynamics (compiled, default)':36} {timings['compiled']:8.2f} µs   "
+        f"ratio {timings['compiled'] / timings['bare']:.2f}"
     )
     print(
         f"{'forward_dynamics':36} {timings['ours']:8.2f} µs   "
