@@ -61,8 +61,9 @@ def main() -> None:
     deck = default_sea_deck_motion(90.0, duration_s=args.duration)
     print(f"{args.duration:.0f}-s trial on the built-in sea (Hs 3 m, stance 90°), one core")
     print(
-        f"machine-speed reference, now: pin.rnea + pin.crba = {bare_pinocchio_us():.2f} µs"
-        " (3.84 µs in a fast phase of this machine; it has run up to 1.6× slower)"
+        "machine-speed reference, at the start: pin.rnea + pin.crba = "
+        f"{bare_pinocchio_us():.2f} µs (3.84 µs in a fast phase of this machine; it has run "
+        "up to 1.6× slower)"
     )
     print("(CPU time is this process's alone: on a busy machine it is the fairer figure)")
     print(f"(each row: {args.repeat} runs, alternating the routes; best and median CPU time)")
@@ -117,6 +118,7 @@ def main() -> None:
             out = io.StringIO()
             pstats.Stats(profile, stream=out).sort_stats("tottime").print_stats(12)
             print(out.getvalue())
+    print(f"machine-speed reference, at the end: {bare_pinocchio_us():.2f} µs")
 
 
 if __name__ == "__main__":

@@ -13,8 +13,8 @@ Each control period ``T``:
 5. the integrator advances the state to ``t_{k+1}``.
 
 With the fixed-step :class:`~rmp_pin.integrators.Rk4` the deck is sampled once, vectorised,
-at every stage time before the loop starts. The loop runs with one BLAS thread
-(``threadpoolctl``). It is deterministic: the same inputs give byte-identical outputs.
+at every stage time before the loop starts. The sampling and the loop run with one
+BLAS thread (``threadpoolctl``). It is deterministic: the same inputs give byte-identical outputs.
 """
 
 from __future__ import annotations
@@ -225,7 +225,11 @@ def simulate(
             "duration_s", duration_s, f">= one control period ({period:g} s)", "simulate"
         )
     spacing, count = _grid(period, n_ticks, settings.integrator)
-    sampler = _DeckSampler(deck_motion, t0, spacing, count)
+    # One BLAS thread here too: the sampling's matrix products are small, and a second
+    # OpenBLAS thread spinning after them slowed trials run side by side in worker
+    # processes (a sweep, the demo) by ~45 % (2 workers on 2 cores: 1.5× instead of 2.0×).
+    with threadpool_limits(limits=1, user_api="blas"):
+        sampler = _DeckSampler(deck_motion, t0, spacing, count)
     # The compiled route: per period one kernel call for the recorded row's dynamics and
     # one for the RK4 steps, on the deck samples handed over once (tick k is sample
     # ``stride·k`` of the half-step grid).

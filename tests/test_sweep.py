@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import concurrent.futures
+import multiprocessing
+
 import pandas as pd
 import pytest
 
@@ -15,6 +18,7 @@ from validation.sweep import (
     sweep_tasks,
     task_path,
 )
+from validation.workers import one_blas_thread
 
 REPRODUCIBLE = [c for c in SWEEP_COLUMNS if c != "wall_time_s"]
 
@@ -92,6 +96,23 @@ def test_a_dask_cluster_gives_the_same_table_as_local_worker_processes(tmp_path)
     pd.testing.assert_frame_equal(dask[REPRODUCIBLE], local[REPRODUCIBLE])
 
 
+def test_three_local_workers_this_process_among_them_give_the_one_worker_table(tmp_path):
+    tasks = _tiny_sweep()
+    one = run_sweep(tasks, tmp_path / "one", workers=1, progress=False).table
+    three = run_sweep(tasks, tmp_path / "three", workers=3, progress=False)
+    assert sorted(three.ran) == sorted(t.task_id for t in tasks)
+    pd.testing.assert_frame_equal(three.table[REPRODUCIBLE], one[REPRODUCIBLE])
+
+
+def test_a_worker_process_runs_its_blas_on_one_thread():
+    context = multiprocessing.get_context("spawn")
+    with concurrent.futures.ProcessPoolExecutor(
+        1, mp_context=context, initializer=one_blas_thread
+    ) as pool:
+        threads = pool.submit(_blas_threads).result()
+    assert threads == [1]
+
+
 @pytest.mark.parametrize(
     ("spec", "expected"),
     [
@@ -149,3 +170,12 @@ def test_the_polar_plot_refuses_a_table_without_the_rate_column(tmp_path):
     )
     with pytest.raises(InputDataError, match="mii_per_minute"):
         plot_operability(table, tmp_path / "x.png")
+
+
+def _blas_threads() -> list[int]:
+    import numpy  # noqa: F401  (loads the BLAS)
+    from threadpoolctl import threadpool_info
+
+    return sorted(
+        {info["num_threads"] for info in threadpool_info() if info["user_api"] == "blas"}
+    )

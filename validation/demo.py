@@ -21,6 +21,7 @@ from rmp_pin.exceptions import ParameterError
 from rmp_pin.ship_motion import ShipMotion
 from rmp_pin.trial import Trial
 from validation.trials import run_trial
+from validation.workers import one_blas_thread
 
 DEMO_STANCES_DEG = (0.0, 45.0, 90.0)
 DEMO_MODELS = ("ip", "rmp")
@@ -114,7 +115,7 @@ def run_demo(
             if on_done:
                 on_done(task)
         return results
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    with ProcessPoolExecutor(max_workers=workers, initializer=one_blas_thread) as pool:
         futures = {task.name: (task, pool.submit(run_demo_task, task)) for task in tasks}
         for name, (task, future) in futures.items():
             results[name] = future.result()

@@ -48,23 +48,28 @@ wall_time_s       float64  wall-clock time of the task [s] (the only non-reprodu
 
 from __future__ import annotations
 
+import collections
 import concurrent.futures
 import hashlib
 import itertools
 import json
 import math
 import multiprocessing
+import queue as queue_module
+import threading
 import time
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import pandas as pd
+from threadpoolctl import threadpool_limits
 
 from rmp_pin.atomic import atomic_path
 from rmp_pin.deck_motion import DeckMotion
 from rmp_pin.exceptions import ParameterError, SimulationError
 from rmp_pin.mii import EVENT_KINDS
+from validation.workers import one_blas_thread
 
 SWEEP_COLUMNS: dict[str, str] = {
     "task_id": "string",
@@ -366,19 +371,67 @@ def _guarded(task: SweepTask) -> tuple[dict[str, object] | None, str | None]:
 
 
 def _local_results(tasks: Sequence[SweepTask], workers: int) -> Iterator[_Result]:
+    """Results of ``tasks`` on ``workers`` local workers, this process being one of them.
+
+    The pool has ``workers − 1`` processes. Each is fed by a thread of this process that
+    takes the next task from the shared queue and waits for its result; this process's
+    main thread takes tasks from the same queue and runs them itself. So this process
+    computes while the pool's processes start (``spawn``: ~1.5 s of imports each), and
+    no process idles while tasks remain.
+    """
     if workers == 1 or len(tasks) <= 1:
         for task in tasks:
             yield (task, *_guarded(task))
         return
-    context = multiprocessing.get_context("spawn")
-    with concurrent.futures.ProcessPoolExecutor(workers, mp_context=context) as pool:
-        futures = {pool.submit(_guarded, task): task for task in tasks}
+    queue = collections.deque(tasks)
+    lock = threading.Lock()
+    # What the drivers report: a result, the error that broke the pool, or None when a
+    # driver has finished.
+    done: queue_module.SimpleQueue[_Result | BaseException | None] = queue_module.SimpleQueue()
+
+    def take() -> SweepTask | None:
+        with lock:
+            return queue.popleft() if queue else None
+
+    def drive(pool: concurrent.futures.ProcessPoolExecutor) -> None:
         try:
-            for future in concurrent.futures.as_completed(futures):
-                yield (futures[future], *future.result())
+            while (task := take()) is not None:
+                done.put((task, *pool.submit(_guarded, task).result()))
+        except BaseException as error:  # a broken pool: the sweep stops with it
+            done.put(error)
+        finally:
+            done.put(None)
+
+    running = workers - 1
+
+    def collect(until_finished: bool) -> Iterator[_Result]:
+        """The drivers' results so far, or (``until_finished``) all until they finish."""
+        nonlocal running
+        while running and (until_finished or not done.empty()):
+            item = done.get()
+            if item is None:
+                running -= 1
+            elif isinstance(item, BaseException):
+                raise item
+            else:
+                yield item
+
+    context = multiprocessing.get_context("spawn")
+    with concurrent.futures.ProcessPoolExecutor(
+        workers - 1, mp_context=context, initializer=one_blas_thread
+    ) as pool:
+        for _ in range(workers - 1):
+            threading.Thread(target=drive, args=(pool,), daemon=True).start()
+        try:
+            while (mine := take()) is not None:
+                with threadpool_limits(limits=1, user_api="blas"):  # as the pool's workers
+                    result = _guarded(mine)
+                yield (mine, *result)
+                yield from collect(until_finished=False)
+            yield from collect(until_finished=True)
         except BaseException:
-            for future in futures:
-                future.cancel()
+            with lock:
+                queue.clear()  # the drivers stop after the task they wait for
             raise
 
 

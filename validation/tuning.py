@@ -52,6 +52,7 @@ from rmp_pin.exceptions import ParameterError
 from rmp_pin.parameters import RmpParameters
 from rmp_pin.simulation import SimulationSettings
 from validation.trials import run_setup
+from validation.workers import one_blas_thread
 
 from .gain_search import SearchResult, double_halve_search
 from .scoring import COUNT_COLUMNS, DEFAULT_WINDOW_S, check_window, score_runs, total
@@ -265,7 +266,9 @@ def evaluate(
     if workers == 1 or len(trials) == 1:
         predicted = [_predict_star(job) for job in jobs]
     else:
-        with ProcessPoolExecutor(max_workers=min(workers, len(trials))) as pool:
+        with ProcessPoolExecutor(
+            max_workers=min(workers, len(trials)), initializer=one_blas_thread
+        ) as pool:
             predicted = list(pool.map(_predict_star, jobs))
     observed = _events(trials, [np.asarray(t.observed_mii_times_s) for t in trials])
     per_trial = score_runs(
