@@ -139,6 +139,30 @@ def test_a_300_s_trial_predicts_the_same_miis_through_either_route():
     assert float(difference.abs().to_numpy().max()) < 1e-9
 
 
+@pytest.mark.parametrize(("period_s", "step_s"), [(0.01, 0.005), (0.02, 0.01), (0.005, 0.005)])
+def test_substeps_and_other_periods_take_the_right_deck_samples(period_s, step_s):
+    # Two RK4 steps per control period (stride 4 on the half-step grid), and other
+    # periods: the compiled route follows the Python route to rounding.
+    setup = make_setup("rmp", "vmc")
+    deck = default_sea_deck_motion(90.0, duration_s=6.0)
+    series = {
+        route: simulate(
+            deck,
+            setup.controller,
+            rmp=setup.rmp_model(),
+            duration_s=5.0,
+            settings=SimulationSettings(
+                control_period_s=period_s, integrator=Rk4(step_s=step_s), dynamics=route
+            ),
+        ).timeseries
+        for route in ("python", "compiled")
+    }
+    numeric = series["python"].select_dtypes("number").columns
+    difference = series["python"][numeric] - series["compiled"][numeric]
+    assert len(series["python"]) == round(5.0 / period_s) + 1
+    assert float(difference.abs().to_numpy().max()) < 1e-8
+
+
 def test_the_compiled_route_is_byte_identical_from_run_to_run():
     setup = make_setup("ip", "vmc")
     deck = default_sea_deck_motion(45.0, duration_s=20.0)
