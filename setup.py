@@ -41,6 +41,9 @@ kernel = Pybind11Extension(
         ("BOOST_MPL_LIMIT_VECTOR_SIZE", "30"),
         ("BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", None),
         ("BOOST_FUSION_INVOKE_MAX_ARITY", "12"),
+        # Release build whatever Python's own flags: Eigen's and Pinocchio's debug
+        # assertions would, e.g., refuse ip-planar's zero-axis (welded) joint.
+        ("NDEBUG", None),
     ],
     cxx_std=17,
     extra_compile_args=["-O2", "-g0"],

@@ -25,6 +25,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -102,7 +103,6 @@ class Kernel {
         person_model_(build_model(person_joints, person_mimics, gravity, person_armature)),
         data_(model_),
         com_data_(model_),
-        person_data_(person_model_),
         q_full_(Vec::Zero(kNqDeck + kNqPerson)),
         v_full_(Vec::Zero(kNvDeck + kNvPerson)),
         a_full_(Vec::Zero(kNvDeck + kNvPerson)),
@@ -251,8 +251,7 @@ class Kernel {
     const double theta2 = px * px + py * py + pz * pz;
     if (theta2 < 1e-16) return;
     if (!std::isfinite(theta2)) {
-      out.setConstant(std::numeric_limits<double>::quiet_NaN());
-      return;
+      throw std::runtime_error("the hip's rotation became non-finite: the state diverged");
     }
     double c;
     if (theta2 < 1e-6) {
@@ -274,7 +273,6 @@ class Kernel {
   Model person_model_;
   Data data_;
   Data com_data_;
-  Data person_data_;
   Vec q_full_, v_full_, a_full_, q_com_, v_com_;
   RowMatrix deck_q_, deck_v_, deck_a_;
 };

@@ -122,16 +122,27 @@ class CompiledDynamics:
                 "SimulationSettings(dynamics='python')"
             )
         p = rmp.parameters
-        self._kernel = _kernel.Kernel(
-            describe_joints(rmp.model, unmimicked_model(p, with_deck=True)),
-            _MIMICS,
-            describe_joints(rmp.person_model, unmimicked_model(p, with_deck=False)),
-            _MIMICS,
-            np.array(rmp.model.gravity.linear),
-            np.array(rmp.model.armature),
-            np.array(rmp.person_model.armature),
-        )
+        try:
+            self._kernel = _kernel.Kernel(
+                describe_joints(rmp.model, unmimicked_model(p, with_deck=True)),
+                _MIMICS,
+                describe_joints(rmp.person_model, unmimicked_model(p, with_deck=False)),
+                _MIMICS,
+                np.array(rmp.model.gravity.linear),
+                np.array(rmp.model.armature),
+                np.array(rmp.person_model.armature),
+            )
+        except (ValueError, IndexError, RuntimeError) as error:
+            raise SimulationError(
+                f"the compiled kernel cannot rebuild model {rmp.model.name!r}: {error}; "
+                "simulate with SimulationSettings(dynamics='python')"
+            ) from error
         self._check_against_python(rmp)
+        self.clear_deck()
+
+    def clear_deck(self) -> None:
+        """Drop the deck samples (a 300-s trial's are ~18 MB): :func:`simulate` ends so."""
+        self._kernel.set_deck(np.zeros((0, 7)), np.zeros((0, 6)), np.zeros((0, 6)))
 
     def _check_against_python(self, rmp: RmpModel) -> None:
         """Refuse a kernel whose dynamics differ from the Python path's.

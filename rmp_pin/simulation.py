@@ -268,87 +268,92 @@ def simulate(
     infos: list[dict[str, float | str]] = []
     events: list[Event] = []
     # Every matrix here is tiny (9×9): a multi-threaded BLAS only adds synchronisation
-    # (one BLAS thread makes a trial ~1.6× faster on 2 cores). Limited for the loop alone.
+    # (one BLAS thread makes a trial ~1.6× faster on 2 cores). Limited for the loop (and
+    # the sampling above) alone.
     # Bound to locals: the loop runs every control period.
     deck_state, advance, step = sampler.state, settings.integrator.advance, controller.step
-    with threadpool_limits(limits=1, user_api="blas"):
-        for k in range(n_ticks + 1):
-            t = t0 + k * period
-            if kernel is None:
-                obs = Observation.of_state(rmp, deck_state(t), q, v, t)
-            else:
-                i_tick = stride * k
-                obs = Observation.of_state(
-                    rmp, sampler.state_at(i_tick), q, v, t, kernel.com(q, v)
-                )
-            com, icp = obs.com, obs.capture_point_in_foot
-            command: Command = step(obs, period)
-            tau_held = np.asarray(command.tau, dtype=float)
-            # A sum is finite only if every entry is (or it overflowed: absurd torques anyway);
-            # summed as Python floats, cheaper than ndarray.sum on 9 entries.
-            if tau_held.shape != (NV_PERSON,) or not math.isfinite(sum(tau_held.tolist())):
-                raise SimulationError(
-                    f"controller {controller.name!r} returned tau={tau_held!r} "
-                    f"at t = {t:.3f} s: expected 9 finite values"
-                )
-            first_acceleration: NDArray[np.float64] | None
-            if kernel is None:
-                q_full, v_full, a_deck = full_state(t, q, v)
-                dyn = forward_dynamics_full(rmp, q_full, v_full, a_deck, applied(t))
-                first_acceleration, wrench = dyn.acceleration, dyn.wrench_deck_on_foot
-                q_deck = q_full[:NQ_DECK]
-            else:
-                first_acceleration, wrench = kernel.dynamics(i_tick, q, v, tau_held)
-                q_deck = sampler.q[i_tick]
-            cop = centre_of_pressure(wrench)
-            rows.append(
-                np.concatenate(
-                    [
-                        [t],
-                        q,
-                        v,
-                        com.position_com_in_foot,
-                        com.velocity_com_in_foot,
-                        icp,
-                        cop,
-                        wrench,
-                        tau_held,
-                        q_deck,
-                    ]
-                )
-            )
-            strategies.append(command.strategy)
-            infos.append(command.info)
-            if detector is not None:
-                new_events, must_reset = detector.update(
-                    StepInfo(
-                        t,
-                        q,
-                        command.strategy,
-                        icp,
-                        com.position_com_in_foot,
-                        cop,
-                        float(wrench[2]),
+    try:
+        with threadpool_limits(limits=1, user_api="blas"):
+            for k in range(n_ticks + 1):
+                t = t0 + k * period
+                if kernel is None:
+                    obs = Observation.of_state(rmp, deck_state(t), q, v, t)
+                else:
+                    i_tick = stride * k
+                    obs = Observation.of_state(
+                        rmp, sampler.state_at(i_tick), q, v, t, kernel.com(q, v)
+                    )
+                com, icp = obs.com, obs.capture_point_in_foot
+                command: Command = step(obs, period)
+                tau_held = np.asarray(command.tau, dtype=float)
+                # A sum is finite only if every entry is (or it overflowed: absurd torques anyway);
+                # summed as Python floats, cheaper than ndarray.sum on 9 entries.
+                if tau_held.shape != (NV_PERSON,) or not math.isfinite(sum(tau_held.tolist())):
+                    raise SimulationError(
+                        f"controller {controller.name!r} returned tau={tau_held!r} "
+                        f"at t = {t:.3f} s: expected 9 finite values"
+                    )
+                first_acceleration: NDArray[np.float64] | None
+                if kernel is None:
+                    q_full, v_full, a_deck = full_state(t, q, v)
+                    dyn = forward_dynamics_full(rmp, q_full, v_full, a_deck, applied(t))
+                    first_acceleration, wrench = dyn.acceleration, dyn.wrench_deck_on_foot
+                    q_deck = q_full[:NQ_DECK]
+                else:
+                    first_acceleration, wrench = kernel.dynamics(i_tick, q, v, tau_held)
+                    q_deck = sampler.q[i_tick]
+                cop = centre_of_pressure(wrench)
+                rows.append(
+                    np.concatenate(
+                        [
+                            [t],
+                            q,
+                            v,
+                            com.position_com_in_foot,
+                            com.velocity_com_in_foot,
+                            icp,
+                            cop,
+                            wrench,
+                            tau_held,
+                            q_deck,
+                        ]
                     )
                 )
-                events.extend(new_events)
-                if must_reset:
-                    q, v = q_upright.copy(), np.zeros(9)
-                    controller.reset()
-                    first_acceleration = None
-            if k == n_ticks:
-                break
-            if kernel is None:
-                q, v = advance(rmp, accel, t, q, v, period, first_acceleration)
-            else:
-                q, v = kernel.rk4(i_tick, n_sub, h_sub, q, v, tau_held, first_acceleration)
-            if not math.isfinite(sum(q.tolist()) + sum(v.tolist())):
-                raise SimulationError(
-                    f"the state became non-finite at t = {t + period:.3f} s; "
-                    "try a smaller integrator step"
-                )
-            if progress is not None and (k + 1) % 100 == 0:
-                progress(100)
+                strategies.append(command.strategy)
+                infos.append(command.info)
+                if detector is not None:
+                    new_events, must_reset = detector.update(
+                        StepInfo(
+                            t,
+                            q,
+                            command.strategy,
+                            icp,
+                            com.position_com_in_foot,
+                            cop,
+                            float(wrench[2]),
+                        )
+                    )
+                    events.extend(new_events)
+                    if must_reset:
+                        q, v = q_upright.copy(), np.zeros(9)
+                        controller.reset()
+                        first_acceleration = None
+                if k == n_ticks:
+                    break
+                if kernel is None:
+                    q, v = advance(rmp, accel, t, q, v, period, first_acceleration)
+                else:
+                    q, v = kernel.rk4(i_tick, n_sub, h_sub, q, v, tau_held, first_acceleration)
+                if not math.isfinite(sum(q.tolist()) + sum(v.tolist())):
+                    raise SimulationError(
+                        f"the state became non-finite at t = {t + period:.3f} s; "
+                        "try a smaller integrator step"
+                    )
+                if progress is not None and (k + 1) % 100 == 0:
+                    progress(100)
+    finally:
+        if kernel is not None:
+            kernel.clear_deck()
     if progress is not None:
         progress(n_ticks % 100)
     metadata = {

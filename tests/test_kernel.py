@@ -231,3 +231,27 @@ def test_a_deck_sample_out_of_range_is_an_error_not_a_read_past_the_end():
         kernel.rk4(1, 1, 0.01, q, v, np.zeros(9))
     with pytest.raises(ValueError, match="q_person"):
         kernel.dynamics(0, q[:9], v, np.zeros(9))
+
+
+def test_a_model_the_kernel_cannot_rebuild_is_a_simulation_error(monkeypatch):
+    rmp = make_setup("rmp", "vmc").rmp_model()
+    real = kernel_module.describe_joints
+
+    def with_an_unknown_joint(model, unmimicked):
+        specs = real(model, unmimicked)
+        specs[1] = ("JointModelHelicalX", *specs[1][1:])
+        return specs
+
+    monkeypatch.setattr(kernel_module, "describe_joints", with_an_unknown_joint)
+    with pytest.raises(SimulationError, match=r"cannot rebuild.*JointModelHelicalX"):
+        CompiledDynamics(rmp)
+
+
+def test_a_diverged_hip_rotation_is_a_simulation_error_naming_it():
+    rmp = make_setup("rmp", "vmc").rmp_model()
+    kernel = CompiledDynamics(rmp)
+    kernel.set_deck(np.tile([0, 0, 0, 0, 0, 0, 1.0], (3, 1)), np.zeros((3, 6)), np.zeros((3, 6)))
+    v = np.zeros(9)
+    v[3] = np.inf  # the hip's angular velocity
+    with pytest.raises(SimulationError, match="hip's rotation became non-finite"):
+        kernel.rk4(0, 1, 0.01, rmp.neutral_person_configuration(), v, np.zeros(9))

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import concurrent.futures
 import multiprocessing
+import time
 
 import pandas as pd
 import pytest
@@ -102,6 +103,33 @@ def test_three_local_workers_this_process_among_them_give_the_one_worker_table(t
     three = run_sweep(tasks, tmp_path / "three", workers=3, progress=False)
     assert sorted(three.ran) == sorted(t.task_id for t in tasks)
     pd.testing.assert_frame_equal(three.table[REPRODUCIBLE], one[REPRODUCIBLE])
+
+
+def test_an_interrupted_local_sweep_keeps_what_the_workers_finished(tmp_path, monkeypatch):
+    import contextlib
+
+    import validation.sweep as sweep_module
+
+    tasks = _tiny_sweep()
+
+    @contextlib.contextmanager
+    def interrupted(**_limits):
+        # This process's own first task (the pool's workers never call this): long
+        # enough for the worker to start and finish others, then an error that is not an
+        # rmp-pin error, as Ctrl-C would be.
+        time.sleep(8.0)
+        raise RuntimeError("interrupted")
+        yield
+
+    monkeypatch.setattr(sweep_module, "threadpool_limits", interrupted)
+    with pytest.raises(RuntimeError, match="interrupted"):
+        run_sweep(tasks, tmp_path, workers=2, progress=False)
+    stored = sorted(p.stem for p in (tmp_path / "tasks").glob("*.parquet"))
+    assert stored  # the worker's results were stored although the sweep failed
+    assert len(stored) < len(tasks)
+    rerun = run_sweep(tasks, tmp_path, workers=1, progress=False)
+    assert sorted(rerun.skipped) == stored
+    assert len(rerun.table) == len(tasks)
 
 
 def test_a_worker_process_runs_its_blas_on_one_thread():

@@ -53,6 +53,7 @@ import concurrent.futures
 import hashlib
 import itertools
 import json
+import logging
 import math
 import multiprocessing
 import queue as queue_module
@@ -70,6 +71,8 @@ from rmp_pin.deck_motion import DeckMotion
 from rmp_pin.exceptions import ParameterError, SimulationError
 from rmp_pin.mii import EVENT_KINDS
 from validation.workers import one_blas_thread
+
+_LOG = logging.getLogger(__name__)
 
 SWEEP_COLUMNS: dict[str, str] = {
     "task_id": "string",
@@ -429,10 +432,21 @@ def _local_results(tasks: Sequence[SweepTask], workers: int) -> Iterator[_Result
                 yield (mine, *result)
                 yield from collect(until_finished=False)
             yield from collect(until_finished=True)
-        except BaseException:
+        except GeneratorExit:  # the consumer stopped: nothing more can be handed over
             with lock:
-                queue.clear()  # the drivers stop after the task they wait for
+                queue.clear()
             raise
+        except BaseException as error:
+            # Interrupted (Ctrl-C, a broken pool, an unexpected error in a task): no new
+            # task starts; the results finished or in flight are handed over to be stored
+            # (so a rerun resumes after them), then the error goes on.
+            with lock:
+                queue.clear()
+            try:
+                yield from collect(until_finished=True)
+            except Exception as later:  # a second failure must not hide the first
+                _LOG.error("while handing over the finished sweep tasks: %r", later)
+            raise error
 
 
 def _dask_results(tasks: Sequence[SweepTask], scheduler: str) -> Iterator[_Result]:
