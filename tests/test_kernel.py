@@ -110,22 +110,26 @@ def test_one_period_of_rk4_substeps_agrees_with_the_python_integrator():
     assert abs(np.linalg.norm(q_k[3:7]) - 1.0) < 1e-14
 
 
-def test_a_300_s_trial_predicts_the_same_miis_through_either_route():
+def _both_routes(deck, duration_s, *, detect=False, **settings):
+    """The RMP's ankle/hip trial on ``deck`` through the Python, then the compiled route."""
     setup = make_setup("rmp", "vmc")
-    deck = default_sea_deck_motion(90.0, duration_s=300.0)
-    trials = {
-        route: simulate(
+    return [
+        simulate(
             deck,
             setup.controller,
             rmp=setup.rmp_model(),
-            duration_s=300.0,
-            detector=setup.detector,
+            duration_s=duration_s,
+            detector=setup.detector if detect else None,
             model_name="rmp",
-            settings=SimulationSettings(dynamics=route),
+            settings=SimulationSettings(dynamics=route, **settings),
         )
         for route in ("python", "compiled")
-    }
-    python, compiled = trials["python"], trials["compiled"]
+    ]
+
+
+def test_a_300_s_trial_predicts_the_same_miis_through_either_route():
+    deck = default_sea_deck_motion(90.0, duration_s=300.0)
+    python, compiled = _both_routes(deck, 300.0, detect=True)
     assert python.metadata["settings"]["dynamics"] == "python"
     assert compiled.metadata["settings"]["dynamics"] == "compiled"
     events = python.events
@@ -143,23 +147,12 @@ def test_a_300_s_trial_predicts_the_same_miis_through_either_route():
 def test_substeps_and_other_periods_take_the_right_deck_samples(period_s, step_s):
     # Two RK4 steps per control period (stride 4 on the half-step grid), and other
     # periods: the compiled route follows the Python route to rounding.
-    setup = make_setup("rmp", "vmc")
     deck = default_sea_deck_motion(90.0, duration_s=6.0)
-    series = {
-        route: simulate(
-            deck,
-            setup.controller,
-            rmp=setup.rmp_model(),
-            duration_s=5.0,
-            settings=SimulationSettings(
-                control_period_s=period_s, integrator=Rk4(step_s=step_s), dynamics=route
-            ),
-        ).timeseries
-        for route in ("python", "compiled")
-    }
-    numeric = series["python"].select_dtypes("number").columns
-    difference = series["python"][numeric] - series["compiled"][numeric]
-    assert len(series["python"]) == round(5.0 / period_s) + 1
+    trials = _both_routes(deck, 5.0, control_period_s=period_s, integrator=Rk4(step_s=step_s))
+    python, compiled = (trial.timeseries for trial in trials)
+    numeric = python.select_dtypes("number").columns
+    difference = python[numeric] - compiled[numeric]
+    assert len(python) == round(5.0 / period_s) + 1
     assert float(difference.abs().to_numpy().max()) < 1e-8
 
 
