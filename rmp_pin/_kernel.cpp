@@ -1,4 +1,4 @@
-// rmp_pin._kernel: one RK4 (RKMK) step of the person on a prescribed deck, in compiled code.
+// _rmp_pin_kernel: one RK4 (RKMK) step of the person on a prescribed deck, in compiled code.
 //
 // The same arithmetic as rmp_pin/integrators.py (_rk4_step, dexpinv_hip) and
 // rmp_pin/dynamics.py (_solve), on the same Pinocchio model: Python describes its model
@@ -65,7 +65,7 @@ pinocchio::JointModel joint_of_kind(const std::string& kind, const Eigen::Vector
   if (kind == "JointModelPX") return pinocchio::JointModelPX();
   if (kind == "JointModelPY") return pinocchio::JointModelPY();
   if (kind == "JointModelPZ") return pinocchio::JointModelPZ();
-  throw std::invalid_argument("rmp_pin._kernel: unsupported joint kind " + kind);
+  throw std::invalid_argument("_rmp_pin_kernel: unsupported joint kind " + kind);
 }
 
 Model build_model(const std::vector<JointSpec>& joints, const std::vector<MimicSpec>& mimics,
@@ -87,7 +87,7 @@ Model build_model(const std::vector<JointSpec>& joints, const std::vector<MimicS
   }
   model.gravity = pinocchio::Motion(gravity, Eigen::Vector3d::Zero());
   if (armature.size() != model.nv) {
-    throw std::invalid_argument("rmp_pin._kernel: armature has the wrong size");
+    throw std::invalid_argument("_rmp_pin_kernel: armature has the wrong size");
   }
   model.armature = armature;
   return model;
@@ -111,25 +111,20 @@ class Kernel {
     q_com_[6] = 1.0;  // identity deck quaternion (x, y, z, w)
     if (model_.nq != kNqDeck + kNqPerson || model_.nv != kNvDeck + kNvPerson ||
         person_model_.nq != kNqPerson || person_model_.nv != kNvPerson) {
-      throw std::invalid_argument("rmp_pin._kernel: unexpected model size");
+      throw std::invalid_argument("_rmp_pin_kernel: unexpected model size");
     }
   }
-
-  int nq() const { return model_.nq; }
-  int nv() const { return model_.nv; }
 
   // The deck's states at the integrator's stage times, rows in time order (copied).
   void set_deck(const RowMatrix& q, const RowMatrix& v, const RowMatrix& a) {
     if (q.cols() != kNqDeck || v.cols() != kNvDeck || a.cols() != kNvDeck ||
         v.rows() != q.rows() || a.rows() != q.rows()) {
-      throw std::invalid_argument("rmp_pin._kernel: deck samples must be (n,7), (n,6), (n,6)");
+      throw std::invalid_argument("_rmp_pin_kernel: deck samples must be (n,7), (n,6), (n,6)");
     }
     deck_q_ = q;
     deck_v_ = v;
     deck_a_ = a;
   }
-
-  Eigen::Index deck_samples() const { return deck_q_.rows(); }
 
   // (a_person (9), wrench_deck_on_foot (6)) at deck sample i, as dynamics.forward_dynamics_full.
   std::tuple<Vec, Vec> dynamics(Eigen::Index i, const Eigen::Ref<const Vec>& q,
@@ -147,7 +142,7 @@ class Kernel {
   std::tuple<Eigen::Vector3d, Eigen::Vector3d> com(const Eigen::Ref<const Vec>& q,
                                                    const Eigen::Ref<const Vec>& v) {
     if (q.size() != kNqPerson || v.size() != kNvPerson) {
-      throw std::invalid_argument("rmp_pin._kernel: q_person (10), v_person (9)");
+      throw std::invalid_argument("_rmp_pin_kernel: q_person (10), v_person (9)");
     }
     q_com_.tail<kNqPerson>() = q;
     v_com_.tail<kNvPerson>() = v;
@@ -162,7 +157,7 @@ class Kernel {
                            const std::optional<Vec>& a1_given) {
     check_person(q0, v0, tau);
     if (n_sub < 1 || i0 < 0 || i0 + 2 * n_sub >= deck_q_.rows()) {
-      throw std::out_of_range("rmp_pin._kernel: RK4 steps run past the deck samples");
+      throw std::out_of_range("_rmp_pin_kernel: RK4 steps run past the deck samples");
     }
     Vec q = q0, v = v0;
     const double half = 0.5 * h, sixth = h / 6.0;
@@ -172,7 +167,7 @@ class Kernel {
       const Eigen::Index i = i0 + 2 * s;
       if (s == 0 && a1_given) {
         if (a1_given->size() != kNvPerson) {
-          throw std::invalid_argument("rmp_pin._kernel: a1 must have 9 entries");
+          throw std::invalid_argument("_rmp_pin_kernel: a1 must have 9 entries");
         }
         a1 = *a1_given;
       } else {
@@ -217,7 +212,7 @@ class Kernel {
   void check_person(const Eigen::Ref<const Vec>& q, const Eigen::Ref<const Vec>& v,
                     const Eigen::Ref<const Vec>& tau) const {
     if (q.size() != kNqPerson || v.size() != kNvPerson || tau.size() != kNvPerson) {
-      throw std::invalid_argument("rmp_pin._kernel: q_person (10), v_person (9), tau (9)");
+      throw std::invalid_argument("_rmp_pin_kernel: q_person (10), v_person (9), tau (9)");
     }
   }
 
@@ -226,7 +221,7 @@ class Kernel {
   Vec accel(Eigen::Index i, const Eigen::Ref<const Vec>& q, const Eigen::Ref<const Vec>& v,
             const Eigen::Ref<const Vec>& tau) {
     if (i < 0 || i >= deck_q_.rows()) {
-      throw std::out_of_range("rmp_pin._kernel: deck sample index out of range");
+      throw std::out_of_range("_rmp_pin_kernel: deck sample index out of range");
     }
     q_full_.head<kNqDeck>() = deck_q_.row(i).transpose();
     q_full_.tail<kNqPerson>() = q;
@@ -283,7 +278,7 @@ PYBIND11_MODULE(_rmp_pin_kernel, m) {
   m.doc() = "One control period of the RMP's dynamics in compiled code (see rmp_pin.kernel).";
   m.attr("PINOCCHIO_VERSION") = PINOCCHIO_VERSION;
   // Bumped whenever this module's interface changes: rmp_pin.kernel refuses another.
-  m.attr("INTERFACE_VERSION") = 2;
+  m.attr("INTERFACE_VERSION") = 3;
   py::class_<Kernel>(m, "Kernel")
       .def(py::init<const std::vector<JointSpec>&, const std::vector<MimicSpec>&,
                     const std::vector<JointSpec>&, const std::vector<MimicSpec>&,
@@ -291,9 +286,6 @@ PYBIND11_MODULE(_rmp_pin_kernel, m) {
            py::arg("joints"), py::arg("mimics"), py::arg("person_joints"),
            py::arg("person_mimics"), py::arg("gravity"), py::arg("armature"),
            py::arg("person_armature"))
-      .def_property_readonly("nq", &Kernel::nq)
-      .def_property_readonly("nv", &Kernel::nv)
-      .def_property_readonly("deck_samples", &Kernel::deck_samples)
       .def("set_deck", &Kernel::set_deck, py::arg("q"), py::arg("v"), py::arg("a"))
       .def("dynamics", &Kernel::dynamics, py::arg("i"), py::arg("q"), py::arg("v"),
            py::arg("tau"))

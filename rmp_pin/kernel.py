@@ -1,9 +1,10 @@
-"""The compiled kernel: one control period's RK4 stages in C++, on Pinocchio's C++ API.
+"""The compiled kernel: a control period's dynamics and RK4 stages in C++, on Pinocchio.
 
 Where a 300-s trial's time went in pure Python (``benchmarks/README.md``): ~40
 interpreter-level calls into numpy and Pinocchio per control period, 1–3 µs each, around
-four ``rnea`` + ``crba`` pairs of ~4 µs. :class:`CompiledDynamics` does the dynamics and
-the integration of a period in one call instead, with exactly the arithmetic of
+four ``rnea`` + ``crba`` pairs of ~4 µs. :class:`CompiledDynamics` does that work in three
+calls per period instead (the observation's COM, the recorded row's dynamics, the RK4
+steps), with exactly the arithmetic of
 :func:`rmp_pin.dynamics.forward_dynamics_full` and :class:`rmp_pin.integrators.Rk4`
 (partitioned solve of eq. (3.48), RKMK stages, SO(3) ``dexpinv``): the C++ source,
 ``rmp_pin/_kernel.cpp`` (built as the top-level module ``_rmp_pin_kernel``), follows
@@ -12,8 +13,9 @@ those two modules line for line.
 The model is not re-derived: this module describes :func:`rmp_pin.model.unmimicked_model`
 joint by joint (kind, parent, placement, inertia), and the kernel rebuilds it with
 Pinocchio's ``addJoint``/``appendBodyToJoint``/``transformJointIntoMimic``, the calls
-:func:`rmp_pin.model.build_pinocchio_model` makes from Python; then it calls Pinocchio's
-``rnea``, ``crba`` and ``integrate``. The results agree with the Python path to rounding
+:func:`rmp_pin.model.build_pinocchio_model` makes from Python (the mimics from the same
+:data:`rmp_pin.model.MIMICS`); then it calls Pinocchio's ``rnea``, ``crba``,
+``centerOfMass`` and ``integrate``. The results agree with the Python path to rounding
 (``tests/test_kernel.py``: accelerations and foot wrench to 1e-12 relative, a 300-s
 trial's MII times identical). Only the Cholesky factorisation differs in its
 implementation (Eigen's LLT instead of LAPACK's ``dposv``).
@@ -36,10 +38,9 @@ from rmp_pin.balance import ComState, com_in_foot
 from rmp_pin.dynamics import forward_dynamics_full
 from rmp_pin.exceptions import SimulationError
 from rmp_pin.integrators import Rk4
-from rmp_pin.model import MIMIC_SCALING, RmpModel, unmimicked_model
-from rmp_pin.urdf import MASS_PAIRS
+from rmp_pin.model import MIMICS, NV_DECK, RmpModel, unmimicked_model
 
-INTERFACE_VERSION = 2
+INTERFACE_VERSION = 3
 """The version of ``_rmp_pin_kernel``'s interface this module speaks."""
 
 _kernel: Any
@@ -105,9 +106,6 @@ def describe_joints(model: pin.Model, unmimicked: pin.Model) -> list[JointSpec]:
     return specs
 
 
-_MIMICS = [(primary, secondary, MIMIC_SCALING, 0.0) for primary, secondary, _ in MASS_PAIRS]
-
-
 class CompiledDynamics:
     """The kernel for one :class:`~rmp_pin.model.RmpModel`, with the deck samples of a trial.
 
@@ -125,9 +123,9 @@ class CompiledDynamics:
         try:
             self._kernel = _kernel.Kernel(
                 describe_joints(rmp.model, unmimicked_model(p, with_deck=True)),
-                _MIMICS,
+                MIMICS,
                 describe_joints(rmp.person_model, unmimicked_model(p, with_deck=False)),
-                _MIMICS,
+                MIMICS,
                 np.array(rmp.model.gravity.linear),
                 np.array(rmp.model.armature),
                 np.array(rmp.person_model.armature),
@@ -145,11 +143,12 @@ class CompiledDynamics:
         self._kernel.set_deck(np.zeros((0, 7)), np.zeros((0, 6)), np.zeros((0, 6)))
 
     def _check_against_python(self, rmp: RmpModel) -> None:
-        """Refuse a kernel whose dynamics differ from the Python path's.
+        """Refuse a kernel whose results differ from the Python path's.
 
-        One state off every symmetry (tilted, spinning deck; bent, moving person):
-        accelerations and wrench must agree to 1e-9 relative. It guards against a model
-        variant the description above would not capture.
+        One state off every symmetry (tilted, spinning deck; bent, moving person): COM
+        and its velocity, accelerations, foot wrench and one RK4 step must agree to 1e-9
+        relative. It guards against a model variant the description above would not
+        capture.
         """
         rng = np.random.default_rng(20121)
         quat = rng.normal(size=4)
@@ -161,7 +160,7 @@ class CompiledDynamics:
         q_person[3:7] = hip / np.linalg.norm(hip)
         v_person, tau = rng.normal(size=9), 10.0 * rng.normal(size=9)
         if hasattr(rmp, "locked_velocity_index"):  # a welded joint moves nothing
-            v_person[rmp.locked_velocity_index - 6] = 0.0
+            v_person[rmp.locked_velocity_index - NV_DECK] = 0.0
         # The same deck state on the three stage samples of one RK4 step.
         self.set_deck(np.tile(q_deck, (3, 1)), np.tile(v_deck, (3, 1)), np.tile(a_deck, (3, 1)))
         a_k, w_k = self.dynamics(0, q_person, v_person, tau)
@@ -250,7 +249,11 @@ class CompiledDynamics:
 
 
 def compiled_dynamics(rmp: RmpModel) -> CompiledDynamics:
-    """The kernel of ``rmp``, built on first use and kept on the model."""
+    """The kernel of ``rmp``, built (and checked) on first use and kept on the model.
+
+    It rebuilds ``rmp.model`` as it is then: a model changed afterwards needs a new
+    :class:`CompiledDynamics`.
+    """
     kernel = getattr(rmp, "_compiled_dynamics", None)
     if kernel is None:
         kernel = CompiledDynamics(rmp)

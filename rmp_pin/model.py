@@ -102,8 +102,12 @@ def _replace_hip_by_spherical(urdf_model: pin.Model) -> pin.Model:
     return model
 
 
-MIMIC_SCALING = -1.0
-"""Each mass pair's secondary joint moves as ``MIMIC_SCALING`` × its primary (mirror)."""
+MIMICS: tuple[tuple[str, str, float, float], ...] = tuple(
+    (primary, secondary, -1.0, 0.0) for primary, secondary, _ in MASS_PAIRS
+)
+"""``(primary, secondary, scaling, offset)`` of each mass pair's mimic joint (step 3): the
+secondary mirrors its primary. :func:`build_pinocchio_model` applies them; so does the
+compiled kernel (:mod:`rmp_pin.kernel`)."""
 
 
 def unmimicked_model(parameters: RmpParameters, *, with_deck: bool = True) -> pin.Model:
@@ -133,9 +137,9 @@ def build_pinocchio_model(
     """
     p = parameters or RmpParameters()
     model = unmimicked_model(p, with_deck=with_deck)
-    for primary, secondary, _ in MASS_PAIRS:
+    for primary, secondary, scaling, offset in MIMICS:
         model = pin.transformJointIntoMimic(
-            model, model.getJointId(primary), model.getJointId(secondary), MIMIC_SCALING, 0.0
+            model, model.getJointId(primary), model.getJointId(secondary), scaling, offset
         )
     hip = model.joints[model.getJointId(HIP_SPHERICAL)]
     model.armature[hip.idx_v : hip.idx_v + 3] = p.hip_rotor_inertia_kgm2

@@ -14,7 +14,8 @@ Each control period ``T``:
 
 With the fixed-step :class:`~rmp_pin.integrators.Rk4` the deck is sampled once, vectorised,
 at every stage time before the loop starts. The sampling and the loop run with one
-BLAS thread (``threadpoolctl``). It is deterministic: the same inputs give byte-identical outputs.
+BLAS thread (``threadpoolctl``). It is deterministic: the same inputs give byte-identical
+outputs.
 """
 
 from __future__ import annotations
@@ -55,8 +56,8 @@ class SimulationSettings:
             ``CashKarp45()`` for tighter accuracy).
         dynamics: ``"compiled"`` (default): with the fixed-step :class:`Rk4` and no
             ``disturbance``, each period's dynamics and RK4 stages run in one call to
-            the compiled kernel (:mod:`rmp_pin.kernel`; same arithmetic, ~2× faster
-            trials); otherwise, and with ``"python"``, they run in Python
+            the compiled kernel (:mod:`rmp_pin.kernel`; same arithmetic, trials ~1.6×
+            faster); otherwise, and with ``"python"``, they run in Python
             (:mod:`rmp_pin.dynamics`, :mod:`rmp_pin.integrators`).
     """
 
@@ -230,9 +231,9 @@ def simulate(
     # processes (a sweep, the demo) by ~45 % (2 workers on 2 cores: 1.5× instead of 2.0×).
     with threadpool_limits(limits=1, user_api="blas"):
         sampler = _DeckSampler(deck_motion, t0, spacing, count)
-    # The compiled route: per period one kernel call for the recorded row's dynamics and
-    # one for the RK4 steps, on the deck samples handed over once (tick k is sample
-    # ``stride·k`` of the half-step grid).
+    # The compiled route: per period one kernel call each for the observation's COM, the
+    # recorded row's dynamics and the RK4 steps, on the deck samples handed over once
+    # (tick k is sample ``stride·k`` of the half-step grid).
     kernel: CompiledDynamics | None = None
     integrator = settings.integrator
     stride, n_sub, h_sub = 0, 0, 0.0
@@ -268,8 +269,7 @@ def simulate(
     infos: list[dict[str, float | str]] = []
     events: list[Event] = []
     # Every matrix here is tiny (9×9): a multi-threaded BLAS only adds synchronisation
-    # (one BLAS thread makes a trial ~1.6× faster on 2 cores). Limited for the loop (and
-    # the sampling above) alone.
+    # (one BLAS thread makes a trial ~1.6× faster on 2 cores), as for the sampling above.
     # Bound to locals: the loop runs every control period.
     deck_state, advance, step = sampler.state, settings.integrator.advance, controller.step
     try:

@@ -206,8 +206,8 @@ def test_an_unknown_dynamics_route_is_refused_by_name():
 
 def test_a_kernel_that_would_differ_from_the_python_model_is_refused(monkeypatch):
     # The mass pairs' mirror joints described as moving with, not against, their partner.
-    wrong = [(a, b, 1.0, 0.0) for a, b, _, _ in kernel_module._MIMICS]
-    monkeypatch.setattr(kernel_module, "_MIMICS", wrong)
+    wrong = tuple((a, b, 1.0, 0.0) for a, b, _, _ in kernel_module.MIMICS)
+    monkeypatch.setattr(kernel_module, "MIMICS", wrong)
     rmp = make_setup("rmp", "vmc").rmp_model()
     with pytest.raises(SimulationError, match="differ from the Python dynamics"):
         CompiledDynamics(rmp)
