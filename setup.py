@@ -1,7 +1,7 @@
 """Build of rmp-pin's compiled kernel; everything else is in pyproject.toml.
 
-The extension ``_rmp_pin_kernel`` (source ``rmp_pin/_kernel.cpp``, wrapped by
-:mod:`rmp_pin.kernel`) is a top-level module, not ``rmp_pin._kernel``: tests run from a
+The extension ``_rmp_pin_kernel`` (source ``rmp_pin/dynamics/_kernel.cpp``, wrapped by
+:mod:`rmp_pin.dynamics.kernel`) is a top-level module, not ``rmp_pin._kernel``: tests run from a
 source checkout import ``rmp_pin`` from the checkout, which has no compiled file, and
 still find the installed kernel. It uses Pinocchio's C++ headers (from the
 ``libpinocchio`` wheel, a build requirement) header-only, with Eigen's (``cmeel-eigen``)
@@ -33,7 +33,7 @@ def _cmeel_include() -> str:
 include = _cmeel_include()
 kernel = Pybind11Extension(
     "_rmp_pin_kernel",
-    ["rmp_pin/_kernel.cpp"],
+    ["rmp_pin/dynamics/_kernel.cpp"],
     include_dirs=[include, os.path.join(include, "eigen3")],
     # The definitions Pinocchio's CMake package exports for its headers (a 25-joint variant).
     define_macros=[

@@ -24,11 +24,11 @@ import numpy as np
 import pinocchio as pin
 from scipy.spatial.transform import Rotation
 
-from rmp_pin.deck_motion import DeckMotion
-from rmp_pin.dynamics import forward_dynamics, forward_dynamics_full, full_state
-from rmp_pin.kernel import CompiledDynamics
-from rmp_pin.model import NV_DECK, Q_ANKLE, Q_HIP, Q_MASSES, RmpModel
-from rmp_pin.ship_motion import RegularWaveShipMotion
+from rmp_pin.dynamics.deck_dynamics import forward_dynamics, forward_dynamics_full, full_state
+from rmp_pin.dynamics.kernel import CompiledDynamics
+from rmp_pin.motion.deck_motion import DeckMotion
+from rmp_pin.motion.ship_motion import RegularWaveShipMotion
+from rmp_pin.person.model import NV_DECK, Q_ANKLE, Q_HIP, Q_MASSES, RmpModel
 
 
 def best_microseconds(call, calls: int, repeats: int) -> float:

@@ -6,7 +6,7 @@ Run ``python benchmarks/bench_qp.py [--duration 300] [--stance-deg 0]``.
    built-in regular deck are recorded once; each route then runs the whole controller
    step (build the QP from the observation, solve, read the result) on them,
    warm-started as in a trial. The routes: ``osqp-workspace`` (the default: one
-   persistent OSQP workspace updated in place, :mod:`controllers.osqp_workspace`) and
+   persistent OSQP workspace updated in place, :mod:`controllers.qp.osqp_workspace`) and
    every installed qpsolvers backend by name, ``osqp`` included (a new OSQP workspace at
    every step). Reported: median and mean of the step, and the solve alone.
 2. **A trial with the QP controller** with the default route and with the fastest one,
@@ -27,13 +27,13 @@ import numpy as np
 import qpsolvers
 
 from controllers.joint_pd import JointPdController
-from controllers.osqp_workspace import OsqpWorkspace
-from controllers.qp_controller import QpBalanceController, solver_settings
+from controllers.qp.osqp_workspace import OsqpWorkspace
+from controllers.qp.qp_controller import QpBalanceController, solver_settings
 from rmp_pin.controller import Command, Controller, Observation
-from rmp_pin.deck_motion import DeckMotion
 from rmp_pin.mii import StrategySwitchDetector
-from rmp_pin.parameters import RmpParameters
-from rmp_pin.ship_motion import RegularWaveShipMotion
+from rmp_pin.motion.deck_motion import DeckMotion
+from rmp_pin.motion.ship_motion import RegularWaveShipMotion
+from rmp_pin.person.parameters import RmpParameters
 from rmp_pin.simulation import simulate
 
 #: The default route's name in the tables.
@@ -124,7 +124,7 @@ def main() -> None:
         "--stance-deg", type=float, default=0.0, help="0 (default): no MII, every solve succeeds"
     )
     args = parser.parse_args()
-    logging.getLogger("controllers.qp_controller").setLevel(logging.ERROR)
+    logging.getLogger("controllers.qp.qp_controller").setLevel(logging.ERROR)
     deck = DeckMotion.from_stance_deg(RegularWaveShipMotion(), args.stance_deg)
     figures = per_step(deck)
     print("route            median µs/step   mean µs/step   median µs solve only")

@@ -28,9 +28,9 @@ from controllers.joint_pd import JointPdController
 from rmp_pin.mii import Event, events_frame
 from rmp_pin.simulation import simulate
 from rmp_pin.trial import Trial
-from validation.frame_span import FrameSpan
-from validation.meshcat_html import write_meshcat_html
-from validation.scene import Scene
+from validation.render.frame_span import FrameSpan
+from validation.render.meshcat_html import write_meshcat_html
+from validation.render.scene import Scene
 
 TARGET_S = 30.0
 TARGET_MB = 50.0

@@ -19,7 +19,7 @@ import statistics
 import tempfile
 import time
 
-from validation.sweep import run_sweep, sweep_tasks
+from validation.studies.sweep import run_sweep, sweep_tasks
 
 
 def main() -> None:

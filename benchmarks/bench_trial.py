@@ -26,7 +26,7 @@ import time
 
 from rmp_pin.presets import default_sea_deck_motion
 from rmp_pin.simulation import SimulationSettings
-from validation.trials import run_trial
+from validation.studies.trials import run_trial
 
 
 def bare_pinocchio_us(calls: int = 20000) -> float:
@@ -36,7 +36,7 @@ def bare_pinocchio_us(calls: int = 20000) -> float:
     import numpy as np
     import pinocchio as pin
 
-    from rmp_pin.model import RmpModel
+    from rmp_pin.person.model import RmpModel
 
     rmp = RmpModel()
     q = np.concatenate([[0, 0, 0, 0, 0, 0, 1.0], rmp.neutral_person_configuration()])

@@ -11,9 +11,9 @@ import numpy as np
 
 from controllers.registry import make_setup
 from rmp_pin.controller import Observation
-from rmp_pin.deck_motion import DeckMotion
-from rmp_pin.model import RmpModel
-from rmp_pin.ship_motion import RegularWaveShipMotion
+from rmp_pin.motion.deck_motion import DeckMotion
+from rmp_pin.motion.ship_motion import RegularWaveShipMotion
+from rmp_pin.person.model import RmpModel
 from rmp_pin.simulation import simulate
 
 

@@ -1,6 +1,6 @@
 """A controller wrapper for the planar IP: no torque on the locked frontal ankle axis.
 
-:class:`rmp_pin.planar_rmp_model.PlanarRmpModel` welds ``ankle_roll``; the weld carries the
+:class:`rmp_pin.person.planar_rmp_model.PlanarRmpModel` welds ``ankle_roll``; the weld carries the
 frontal moment, so the inner controller's roll torque is dropped (its pitch, leg and mass
 commands pass unchanged). With a zero roll torque the welded coordinate stays exactly at
 zero (see that module). Run on a model that is not welded, the person would have no
@@ -13,7 +13,7 @@ import numpy as np
 
 from rmp_pin.controller import Command, Controller, Observation
 from rmp_pin.exceptions import SimulationError
-from rmp_pin.planar_rmp_model import PlanarRmpModel
+from rmp_pin.person.planar_rmp_model import PlanarRmpModel
 
 V_ANKLE_ROLL = 0
 """Index of ``ankle_roll`` in the person's velocity and torque vectors."""

@@ -25,8 +25,8 @@ from dataclasses import dataclass
 from rmp_pin.controller import Controller
 from rmp_pin.exceptions import ParameterError
 from rmp_pin.mii import MiiDetector
-from rmp_pin.model import RmpModel
-from rmp_pin.parameters import RmpParameters
+from rmp_pin.person.model import RmpModel
+from rmp_pin.person.parameters import RmpParameters
 
 MODEL_NAMES = ("rmp", "ip", "ip-planar")
 
@@ -50,7 +50,7 @@ class Setup:
     def rmp_model(self) -> RmpModel:
         """A new model of these parameters ("ip-planar": ankle roll welded)."""
         if self.model == "ip-planar":
-            from rmp_pin.planar_rmp_model import PlanarRmpModel
+            from rmp_pin.person.planar_rmp_model import PlanarRmpModel
 
             return PlanarRmpModel(self.parameters)
         return RmpModel(self.parameters)
@@ -93,7 +93,7 @@ def _load_builtin() -> None:
     # Controllers that live in their own modules register on import.
     import importlib
 
-    for module in ("controllers.vmc_setups", "controllers.qp_setups"):
+    for module in ("controllers.vmc.setups", "controllers.qp.setups"):
         try:
             importlib.import_module(module)
         except ModuleNotFoundError as error:

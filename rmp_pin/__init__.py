@@ -4,7 +4,6 @@ The core package: model, deck motion, dynamics, simulation loop, capture point a
 events. It never imports :mod:`controllers` or :mod:`validation`.
 """
 
-from rmp_pin.deck_motion import DeckMotion, DeckState, DeckTrajectory
 from rmp_pin.exceptions import (
     InputDataError,
     ModelError,
@@ -12,11 +11,10 @@ from rmp_pin.exceptions import (
     RmpPinError,
     SimulationError,
 )
-from rmp_pin.hull_parameters import HullParameters
-from rmp_pin.recorded_ship_motion import RecordedShipMotion, write_ship_motion_csv
-from rmp_pin.sea_state import SeaState
-from rmp_pin.sea_state_ship_motion import SeaStateShipMotion
-from rmp_pin.ship_motion import (
+from rmp_pin.motion.deck_motion import DeckMotion, DeckState, DeckTrajectory
+from rmp_pin.motion.recorded_ship_motion import RecordedShipMotion, write_ship_motion_csv
+from rmp_pin.motion.sea_state_ship_motion import SeaStateShipMotion
+from rmp_pin.motion.ship_motion import (
     DOF_NAMES,
     QuadraticShipMotion,
     RegularWaveShipMotion,
@@ -24,8 +22,10 @@ from rmp_pin.ship_motion import (
     ShipMotion,
     still_ship,
 )
-from rmp_pin.ship_response import ShipResponse
-from rmp_pin.wave_spectrum import (
+from rmp_pin.seakeeping.hull_parameters import HullParameters
+from rmp_pin.seakeeping.sea_state import SeaState
+from rmp_pin.seakeeping.ship_response import ShipResponse
+from rmp_pin.seakeeping.wave_spectrum import (
     Cos2sSpreading,
     JonswapSpectrum,
     PiersonMoskowitzSpectrum,

@@ -30,8 +30,8 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from rmp_pin.model import NQ_DECK, NV_DECK, RmpModel
-from rmp_pin.parameters import SupportRectangle
+from rmp_pin.person.model import NQ_DECK, NV_DECK, RmpModel
+from rmp_pin.person.parameters import SupportRectangle
 
 _IDENTITY_DECK_Q = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0])
 _ZERO_DECK_V = np.zeros(NV_DECK)

@@ -23,8 +23,8 @@ from rmp_pin.balance import (
     capture_point,
     com_in_foot,
 )
-from rmp_pin.deck_motion import DeckState
-from rmp_pin.model import RmpModel
+from rmp_pin.motion.deck_motion import DeckState
+from rmp_pin.person.model import RmpModel
 
 #: Names of the strategies a command can report.
 STRATEGIES = ("hold", "ankle", "ankle_hip")
@@ -36,7 +36,7 @@ class Observation:
 
     Attributes:
         time_s: Simulation time [s].
-        q_person: Person's configuration (10,) (layout: :mod:`rmp_pin.model`).
+        q_person: Person's configuration (10,) (layout: :mod:`rmp_pin.person.model`).
         v_person: Person's velocity (9,).
         deck: Foot frame's pose, velocity and acceleration in the world.
         com: COM position and velocity relative to the foot frame [m, m/s].
@@ -102,7 +102,7 @@ class Command:
     """What a controller asks for until its next step.
 
     Attributes:
-        tau: Joint torques and forces (9,) [N·m, N] (layout: :mod:`rmp_pin.model`).
+        tau: Joint torques and forces (9,) [N·m, N] (layout: :mod:`rmp_pin.person.model`).
         strategy: One of ``STRATEGIES``: "ankle" (ankle strategy, hip locked),
             "ankle_hip" (hip lunge), "hold" (no balance strategy, e.g. a PD hold).
         info: Diagnostics (for example the desired COP); numbers or short strings.

@@ -46,8 +46,8 @@ from numpy.typing import NDArray
 
 from rmp_pin.balance import contains, edge_crossed
 from rmp_pin.exceptions import ParameterError
-from rmp_pin.model import Q_ANKLE, Q_HIP, Q_LEG
-from rmp_pin.parameters import RmpParameters
+from rmp_pin.person.model import Q_ANKLE, Q_HIP, Q_LEG
+from rmp_pin.person.parameters import RmpParameters
 
 EVENT_COLUMNS: dict[str, str] = {
     "time_s": "float64",

@@ -48,11 +48,11 @@ from __future__ import annotations
 
 import math
 
-from rmp_pin.deck_motion import DeckMotion
-from rmp_pin.hull_parameters import HullParameters
-from rmp_pin.sea_state import SeaState
-from rmp_pin.sea_state_ship_motion import SeaStateShipMotion
-from rmp_pin.wave_spectrum import dnv_peak_enhancement
+from rmp_pin.motion.deck_motion import DeckMotion
+from rmp_pin.motion.sea_state_ship_motion import SeaStateShipMotion
+from rmp_pin.seakeeping.hull_parameters import HullParameters
+from rmp_pin.seakeeping.sea_state import SeaState
+from rmp_pin.seakeeping.wave_spectrum import dnv_peak_enhancement
 
 RESEARCH_VESSEL_LENGTH_M = 68.0
 """Waterline length of the preset ship [m] (estimate, ±5 m)."""
@@ -154,7 +154,7 @@ def trial_sea_state(
         significant_wave_height_m: ``Hs`` [m]; ``None``: 3 m.
         peak_period_s: ``Tp`` [s]; ``None``: 9 s.
         peak_enhancement: JONSWAP ``γ`` [-]; ``None``: DNV-RP-C205's value for ``Hs``, ``Tp``
-            (:func:`~rmp_pin.wave_spectrum.dnv_peak_enhancement`).
+            (:func:`~rmp_pin.seakeeping.wave_spectrum.dnv_peak_enhancement`).
         spreading_exponent: ``cos-2s`` exponent ``s`` [-]; ``None``: 10.
         long_crested: No directional spreading (overrides ``spreading_exponent``).
     """
@@ -186,7 +186,7 @@ def default_sea_ship_motion(
         duration_s: Length of the run [s].
         seed: Seed of the random sea.
         n_frequencies: Number of wave components (400: the short-crested roll variance
-            within about 5 % of the sea state's; see :mod:`rmp_pin.sea_state_ship_motion`).
+            within about 5 % of the sea state's; see :mod:`rmp_pin.motion.sea_state_ship_motion`).
     """
     return SeaStateShipMotion(
         sea_state=trial_sea_state() if sea_state is None else sea_state,

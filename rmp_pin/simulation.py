@@ -12,7 +12,8 @@ Each control period ``T``:
    the trial started from);
 5. the integrator advances the state to ``t_{k+1}``.
 
-With the fixed-step :class:`~rmp_pin.integrators.Rk4` the deck is sampled once, vectorised,
+With the fixed-step :class:`~rmp_pin.dynamics.integrators.Rk4` the deck is sampled once,
+vectorised,
 at every stage time before the loop starts. The sampling and the loop run with one
 BLAS thread (``threadpoolctl``). It is deterministic: the same inputs give byte-identical
 outputs.
@@ -32,13 +33,13 @@ from rmp_pin.balance import (
     centre_of_pressure,
 )
 from rmp_pin.controller import Command, Controller, Observation
-from rmp_pin.deck_motion import DeckMotion, DeckState
-from rmp_pin.dynamics import forward_dynamics_full, person_acceleration_full
+from rmp_pin.dynamics.deck_dynamics import forward_dynamics_full, person_acceleration_full
+from rmp_pin.dynamics.integrators import Integrator, Rk4
+from rmp_pin.dynamics.kernel import CompiledDynamics, compiled_dynamics
 from rmp_pin.exceptions import ParameterError, SimulationError
-from rmp_pin.integrators import Integrator, Rk4
-from rmp_pin.kernel import CompiledDynamics, compiled_dynamics
 from rmp_pin.mii import Event, MiiDetector, StepInfo, events_frame
-from rmp_pin.model import NQ_DECK, NQ_PERSON, NV_DECK, NV_PERSON, RmpModel
+from rmp_pin.motion.deck_motion import DeckMotion, DeckState
+from rmp_pin.person.model import NQ_DECK, NQ_PERSON, NV_DECK, NV_PERSON, RmpModel
 from rmp_pin.trial import Trial, timeseries_frame
 
 DYNAMICS_ROUTES = ("compiled", "python")
@@ -56,9 +57,9 @@ class SimulationSettings:
             ``CashKarp45()`` for tighter accuracy).
         dynamics: ``"compiled"`` (default): with the fixed-step :class:`Rk4` and no
             ``disturbance``, each period's dynamics and RK4 stages run in one call to
-            the compiled kernel (:mod:`rmp_pin.kernel`; same arithmetic, trials ~1.6×
+            the compiled kernel (:mod:`rmp_pin.dynamics.kernel`; same arithmetic, trials ~1.6×
             faster); otherwise, and with ``"python"``, they run in Python
-            (:mod:`rmp_pin.dynamics`, :mod:`rmp_pin.integrators`).
+            (:mod:`rmp_pin.dynamics.deck_dynamics`, :mod:`rmp_pin.dynamics.integrators`).
     """
 
     control_period_s: float = 0.01

@@ -5,7 +5,7 @@ Time-series schema (one row per control instant; all float64 except ``strategy``
 * ``time_s`` [s];
 * ``q_ankle_roll_rad``, ``q_ankle_pitch_rad``, ``q_leg_m``, ``q_hip_qx``, ``q_hip_qy``,
   ``q_hip_qz``, ``q_hip_qw`` (trunk relative to the leg), ``q_mass_x_m``, ``q_mass_y_m``,
-  ``q_mass_z_m`` — the person's configuration (:mod:`rmp_pin.model`);
+  ``q_mass_z_m`` — the person's configuration (:mod:`rmp_pin.person.model`);
 * ``v_ankle_roll_radps``, ``v_ankle_pitch_radps``, ``v_leg_mps``, ``v_hip_x_radps``,
   ``v_hip_y_radps``, ``v_hip_z_radps``, ``v_mass_x_mps``, ``v_mass_y_mps``,
   ``v_mass_z_mps``;

@@ -7,9 +7,9 @@ import pytest
 from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
-from rmp_pin.deck_motion import DeckMotion
-from rmp_pin.model import Q_ANKLE, Q_HIP, Q_MASSES, RmpModel
-from rmp_pin.ship_motion import RegularWaveShipMotion, still_ship
+from rmp_pin.motion.deck_motion import DeckMotion
+from rmp_pin.motion.ship_motion import RegularWaveShipMotion, still_ship
+from rmp_pin.person.model import Q_ANKLE, Q_HIP, Q_MASSES, RmpModel
 
 #: A deck that rolls, pitches, yaws, surges, sways and heaves at once, harder and faster
 #: than the built-in regular sea so that the deck's velocity terms are large.

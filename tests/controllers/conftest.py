@@ -9,8 +9,8 @@ import pytest
 from numpy.typing import NDArray
 
 from rmp_pin.controller import Observation
-from rmp_pin.deck_motion import DeckState
-from rmp_pin.model import RmpModel
+from rmp_pin.motion.deck_motion import DeckState
+from rmp_pin.person.model import RmpModel
 
 ObservationFactory = Callable[
     [RmpModel, NDArray[np.float64], NDArray[np.float64], DeckState], Observation

@@ -1,0 +1,402 @@
+"""The QP balance controller: thesis ch. 4's ankle/hip strategy with hard contact limits.
+
+Each step builds the :class:`~controllers.qp.qp_formulation.BalanceQp` of the observation
+(formulation and equations in :mod:`controllers.qp.qp_formulation`), solves its condensed form
+(9 torques) — OSQP by default, any installed qpsolvers backend by name — warm-started from
+the previous solution, and returns the torques.
+
+**Why OSQP is driven directly.** Through :mod:`qpsolvers`, every call builds a new OSQP
+workspace (scaling, KKT factorisation: about 0.7 ms here, ten times the solve itself),
+which made the default solver six times slower than DAQP and a 300-s trial run at about
+7× real time. The QP's structure never changes from step to step — 9 torques, 27
+inequality rows, 9 bounds — only its values, so the default path keeps one
+:class:`~controllers.qp.osqp_workspace.OsqpWorkspace` per controller: OSQP is set up once
+with the dense pattern and each step updates ``P``, ``A``, ``q``, ``l``, ``u`` in place
+and warm starts from the previous primal and dual (``osqp_workspace=False`` sends OSQP
+through qpsolvers like the others). Every other backend (``solver="daqp"``,
+``"proxqp"``, ``"clarabel"``, …) goes through :func:`qpsolvers.solve_problem`, warm
+started with the previous torques as ``initvals``.
+
+**Tolerance.** OSQP stops when every row's residual is below ``ε_abs + ε_rel
+max(‖A_osqp x‖∞, ‖z‖∞)`` (and the cost gradient's likewise). With ``ε_rel = 0`` and
+``ε_abs = 10⁻⁶`` (:data:`SOLVER_SETTINGS`) each constraint holds to 10⁻⁶ in its own
+units (N·m, N, rad/s²) whatever the size of the other rows, so the COP holds its
+rectangle to ``10⁻⁶ N·m / f_z``: ≈ 1.3·10⁻⁹ m at the weight, 10⁻⁷ m at the 10-N
+minimum normal force, inside the tests' 10⁻⁶ m. A relative ``ε_rel = 10⁻⁶`` scales with
+the largest row — a leg force or a hip torque of a few kN — and let the COP out by up to
+5·10⁻⁵ m over random states; ``ε_rel = 0`` costs 20 iterations a step instead of 10
+(≈ 8 µs). ``scaling=1``, ``check_termination=10`` and ``adaptive_rho_interval=25`` only
+change how fast that criterion is met (a warm-started step converges in 10–20
+iterations); polishing is off (it prints to stdout in osqp 1.1 when it is skipped, and
+the criterion above is already the one that matters).
+
+**Strategy reported** (what :class:`rmp_pin.mii.StrategySwitchDetector` counts MIIs on):
+
+* ``"ankle"`` — the COP constraint is inactive (the COP is more than
+  ``active_tolerance_m`` inside every edge), or it is active but the hip is not used;
+* ``"ankle_hip"`` — the COP constraint is active *and* the hip's angular acceleration
+  departs from the hip lock's (eq. (4.4)) by more than ``hip_use_threshold_radps2``:
+  the optimiser is lunging the upper body because the ankle alone cannot do the job.
+
+This is the QP's counterpart of the VMC's switch (ICP out of the support, §4.3.1): the
+switch is where the ankle strategy saturates, and it is read from the solution.
+
+**Failures** (upkie style): a solve that raises, returns no solution, returns a
+non-finite one, or violates a constraint by more than ``feasibility_tolerance`` (an
+*inaccurate* solve) is retried once *without the joint-range rows*
+(:meth:`~controllers.qp.qp_formulation.BalanceQp.condensed_problem` with
+``joint_ranges=False``): they are the rows that become infeasible during a fall, when
+stopping a joint within its range would take a COP outside the foot or an ankle torque
+beyond its limit. If the relaxed problem solves, its torques are applied — the COP,
+normal force, friction and torque limits still hold, only the range bounds are given
+up — and the step's status is ``"relaxed"`` (``info["relaxed"]`` is 1.0). If it fails
+too, the failure is logged through :mod:`logging` (the first and then every 100th),
+counted, and the previous command is held; the trial goes on. ``info["solve_status"]``
+says which ("ok", "relaxed", or the full problem's "failed", "inaccurate", "error"),
+``info["fallback"]`` is 1.0 on a held command. The counts (``solve_failures``,
+``relaxed_solves``) and the COP constraint's activity are in
+:meth:`QpBalanceController.describe` (hence a trial's metadata) and, step by step, in
+:meth:`QpBalanceController.step_log`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+import time
+import warnings
+from typing import Any
+
+import numpy as np
+import pandas as pd
+import qpsolvers
+from numpy.typing import NDArray
+
+from controllers.qp.osqp_workspace import OsqpWorkspace
+from controllers.qp.qp_formulation import (
+    COP_ROWS,
+    BalanceQp,
+    QpFormulation,
+    QpGains,
+    QpLimits,
+    QpWeights,
+)
+from rmp_pin.controller import Command, Controller, Observation
+from rmp_pin.exceptions import ParameterError
+from rmp_pin.person.model import V_HIP
+from rmp_pin.person.parameters import RmpParameters
+
+__all__ = [
+    "STEP_LOG_COLUMNS",
+    "QpBalanceController",
+    "QpGains",
+    "QpLimits",
+    "QpWeights",
+    "solver_settings",
+]
+
+LOGGER = logging.getLogger(__name__)
+
+#: Settings per backend: tight enough that the COP constraint holds to ~1e-6 m (module
+#: docstring, *Tolerance*); OSQP's apply to both routes, the workspace and qpsolvers.
+SOLVER_SETTINGS: dict[str, dict[str, Any]] = {
+    "osqp": {
+        "eps_abs": 1e-6,
+        "eps_rel": 0.0,
+        "polishing": False,
+        "scaling": 1,
+        "check_termination": 10,
+        "adaptive_rho_interval": 25,
+    },
+    "proxqp": {"eps_abs": 1e-9, "eps_rel": 0.0},
+    "clarabel": {},
+    "daqp": {},
+}
+
+#: Schema of :meth:`QpBalanceController.step_log`.
+STEP_LOG_COLUMNS: dict[str, str] = {
+    "time_s": "float64",
+    "cop_constraint_active": "bool",
+    "strategy": "string",
+    "solve_status": "string",
+    "solve_time_us": "float64",
+}
+
+
+def solver_settings(solver: str) -> dict[str, Any]:
+    """Keyword settings passed to ``qpsolvers.solve_problem`` for ``solver``."""
+    return dict(SOLVER_SETTINGS.get(solver, {}))
+
+
+def check_solver(solver: str, owner: str) -> str:
+    """Return ``solver`` if qpsolvers has it installed, else raise how to install it.
+
+    Raises:
+        ParameterError: The backend is not installed.
+    """
+    if solver not in qpsolvers.available_solvers:
+        raise ParameterError(
+            "solver",
+            solver,
+            f"an installed qpsolvers backend (found: {', '.join(qpsolvers.available_solvers)}); "
+            f"pip install qpsolvers[{solver}]",
+            owner,
+        )
+    return solver
+
+
+class QpBalanceController(Controller):
+    """Ankle/hip balance as a QP (see the module docstring).
+
+    Args:
+        parameters: The person's parameters (support rectangle, limits, setpoints).
+        weights: Cost weights (:class:`~controllers.qp.qp_formulation.QpWeights`).
+        limits: Friction, normal-force, torque and range limits.
+        gains: Eq. (4.1)'s ``K_p``, the desired ICP, the hip lock and setpoint gains.
+        solver: "osqp" (default) or any installed qpsolvers backend ("daqp", "proxqp",
+            "clarabel", ...).
+        use_hip: ``False`` for the inverted pendulum (hip torque 0, no hip strategy).
+        warm_start: Start each solve from the previous solution (OSQP's workspace:
+            primal and dual; qpsolvers: the torques as ``initvals``).
+        osqp_workspace: With ``solver="osqp"``, keep one OSQP workspace across steps
+            (module docstring); ``False`` sends OSQP through qpsolvers, which sets it up
+            again at every step (≈ 1 ms). Ignored for other solvers.
+        active_tolerance_m: COP distance to an edge below which the COP constraint
+            counts as active [m].
+        hip_use_threshold_radps2: Hip acceleration departure from the lock above which
+            the hip counts as used [rad/s²].
+        feasibility_tolerance: Largest constraint violation accepted from a solver, in
+            the constraint's units (N, N·m, m/s², rad/s²); beyond it the solve is
+            "inaccurate" and the last command is kept.
+    """
+
+    name = "qp"
+
+    def __init__(
+        self,
+        parameters: RmpParameters | None = None,
+        *,
+        weights: QpWeights | None = None,
+        limits: QpLimits | None = None,
+        gains: QpGains | None = None,
+        solver: str = "osqp",
+        use_hip: bool = True,
+        warm_start: bool = True,
+        osqp_workspace: bool = True,
+        active_tolerance_m: float = 5e-4,
+        hip_use_threshold_radps2: float = 0.5,
+        feasibility_tolerance: float = 1e-3,
+    ) -> None:
+        self.parameters = parameters or RmpParameters()
+        self.solver = check_solver(solver, "QpBalanceController")
+        for field_name, value in (
+            ("active_tolerance_m", active_tolerance_m),
+            ("hip_use_threshold_radps2", hip_use_threshold_radps2),
+            ("feasibility_tolerance", feasibility_tolerance),
+        ):
+            if not (np.isfinite(value) and value > 0.0):
+                raise ParameterError(
+                    field_name, value, "a finite value > 0", "QpBalanceController"
+                )
+        self.formulation = QpFormulation(self.parameters, weights, limits, gains, use_hip=use_hip)
+        self.use_hip = use_hip
+        self.warm_start = warm_start
+        self.active_tolerance_m = float(active_tolerance_m)
+        self.hip_use_threshold_radps2 = float(hip_use_threshold_radps2)
+        self.feasibility_tolerance = float(feasibility_tolerance)
+        self._settings = solver_settings(solver)
+        self.osqp_workspace = bool(osqp_workspace) and solver == "osqp"
+        #: One workspace per problem shape: the full QP and the relaxed one.
+        self._workspaces: dict[bool, OsqpWorkspace] = {}
+        self.failure_count = 0
+        self.relaxed_count = 0
+        self.cop_active_count = 0
+        self.step_count = 0
+        self._log: list[tuple[float, bool, str, str, float]] = []
+        self._tau: NDArray[np.float64] | None = None
+        self._x: NDArray[np.float64] | None = None
+
+    @property
+    def weights(self) -> QpWeights:
+        """The cost weights."""
+        return self.formulation.weights
+
+    @property
+    def limits(self) -> QpLimits:
+        """The hard limits."""
+        return self.formulation.limits
+
+    @property
+    def gains(self) -> QpGains:
+        """The reference strategy's gains."""
+        return self.formulation.gains
+
+    def reset(self) -> None:
+        """Forget the warm start and the held command (the counts and the log stay).
+
+        OSQP's workspaces are discarded too, so a trial run twice on one instance gives
+        the same torques.
+        """
+        self._tau = None
+        self._x = None
+        self._workspaces.clear()
+
+    def clear_log(self) -> None:
+        """Forget the counts and the step log (between trials with the same instance)."""
+        self.failure_count = self.relaxed_count = self.cop_active_count = 0
+        self.step_count = 0
+        self._log.clear()
+
+    def _workspace(self, joint_ranges: bool) -> OsqpWorkspace:
+        workspace = self._workspaces.get(joint_ranges)
+        if workspace is None:
+            workspace = OsqpWorkspace({**self._settings, "warm_starting": self.warm_start})
+            self._workspaces[joint_ranges] = workspace
+        return workspace
+
+    def _solve(
+        self, problem: qpsolvers.Problem, joint_ranges: bool = True
+    ) -> tuple[NDArray[np.float64] | None, str]:
+        try:
+            if self.osqp_workspace:
+                solution = self._workspace(joint_ranges).solve(problem)
+            else:
+                initvals = self._x if self.warm_start else None
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore")
+                    solution = qpsolvers.solve_problem(
+                        problem, self.solver, initvals=initvals, **self._settings
+                    )
+        except Exception as error:
+            return None, f"error: {type(error).__name__}: {error}"
+        x = solution.x
+        if not solution.found or x is None or not np.isfinite(x).all():
+            return None, "failed"
+        x = np.asarray(x, dtype=float)
+        violation = max(
+            (problem.G @ x - problem.h).max(), (problem.lb - x).max(), (x - problem.ub).max()
+        )
+        if violation > self.feasibility_tolerance:
+            return None, "inaccurate"
+        return x, "ok"
+
+    def _solve_relaxed(
+        self, observation: Observation, qp: BalanceQp, status: str
+    ) -> tuple[NDArray[np.float64] | None, str]:
+        """Retry without the joint-range rows after the full problem failed with ``status``.
+
+        Returns:
+            ``(torques, "relaxed")`` if the relaxed problem solves, else ``(None, what
+            happened to both)`` for the log.
+        """
+        tau, relaxed_status = self._solve(
+            qp.condensed_problem(joint_ranges=False), joint_ranges=False
+        )
+        if tau is None:
+            return None, f"{status} (without the joint ranges: {relaxed_status})"
+        self.relaxed_count += 1
+        if self.relaxed_count == 1 or self.relaxed_count % 100 == 0:
+            LOGGER.warning(
+                "QP solve %s at t = %.3f s with %s; solved without the joint "
+                "ranges (relaxed solve %d)",
+                status,
+                observation.time_s,
+                self.solver,
+                self.relaxed_count,
+            )
+        return tau, "relaxed"
+
+    def _fallback(
+        self, observation: Observation, status: str, qp: BalanceQp | None
+    ) -> NDArray[np.float64]:
+        """The last command; before any, the reference strategy clipped to the bounds."""
+        self.failure_count += 1
+        if self.failure_count == 1 or self.failure_count % 100 == 0:
+            LOGGER.warning(
+                "QP solve %s at t = %.3f s with %s (failure %d); holding the last command",
+                status,
+                observation.time_s,
+                self.solver,
+                self.failure_count,
+            )
+        if self._tau is not None:
+            return self._tau
+        if qp is not None and np.all(np.isfinite(qp.tau_reference)):
+            return np.clip(qp.tau_reference, qp.lower, qp.upper)
+        return np.zeros(9)
+
+    def step(self, observation: Observation, dt: float) -> Command:
+        """Solve the QP; on failure, without the joint ranges; else hold the last command."""
+        start = time.perf_counter()
+        self.step_count += 1
+        info: dict[str, float | str] = {}
+        qp = None
+        try:
+            qp = self.formulation.build(observation)
+            problem = qp.condensed_problem()
+        except (np.linalg.LinAlgError, ValueError) as error:
+            tau, status = None, f"error: {error}"
+            detail = "error"
+        else:
+            tau, status = self._solve(problem)
+            if tau is None:
+                tau, detail = self._solve_relaxed(observation, qp, status.split(":")[0])
+                if tau is not None:
+                    status = "relaxed"
+        fallback = tau is None
+        cop_active = False
+        strategy = "ankle"
+        if tau is None or qp is None:
+            tau = self._fallback(observation, detail, qp)
+        else:
+            self._x = tau
+            self._tau = tau
+            z = qp.z_of(tau)
+            margin = qp.inequality_bound[COP_ROWS] - qp.inequality_matrix[COP_ROWS] @ z
+            f_z = max(float(z[11]), 1e-9)
+            cop_active = bool(np.min(margin) / f_z <= self.active_tolerance_m)
+            hip_departure = float(np.linalg.norm(z[V_HIP] - qp.hip_acceleration_lock))
+            if cop_active and self.use_hip and hip_departure > self.hip_use_threshold_radps2:
+                strategy = "ankle_hip"
+            cop = np.array([-z[13] / f_z, z[12] / f_z])
+            info.update(
+                cop_x_m=float(cop[0]), cop_y_m=float(cop[1]), hip_departure_radps2=hip_departure
+            )
+        if qp is not None:
+            info["cop_desired_x_m"] = float(qp.cop_desired_in_foot[0])
+            info["cop_desired_y_m"] = float(qp.cop_desired_in_foot[1])
+        self.cop_active_count += int(cop_active)
+        elapsed_us = (time.perf_counter() - start) * 1e6
+        solve_status = status.split(":")[0]
+        # No wall-clock time in the command: it goes into the trial, which must be the same
+        # byte for byte on every run (the time is in step_log()).
+        info.update(
+            cop_constraint_active=float(cop_active),
+            solve_status=solve_status,
+            fallback=float(fallback),
+            relaxed=float(status == "relaxed"),
+            failures=float(self.failure_count),
+        )
+        self._log.append((observation.time_s, cop_active, strategy, solve_status, elapsed_us))
+        return Command(tau.copy(), strategy, info)
+
+    def step_log(self) -> pd.DataFrame:
+        """One row per step: schema :data:`STEP_LOG_COLUMNS`."""
+        frame = pd.DataFrame(self._log, columns=list(STEP_LOG_COLUMNS))
+        return frame.astype(STEP_LOG_COLUMNS)
+
+    def describe(self) -> dict[str, object]:
+        """Name, solver, weights, limits, gains, and the counts of this instance."""
+        return {
+            "name": self.name,
+            "solver": self.solver,
+            "solver_interface": "osqp workspace" if self.osqp_workspace else "qpsolvers",
+            "use_hip": self.use_hip,
+            "weights": dataclasses.asdict(self.weights),
+            "limits": dataclasses.asdict(self.limits),
+            "gains": dataclasses.asdict(self.gains),
+            "steps": self.step_count,
+            "solve_failures": self.failure_count,
+            "relaxed_solves": self.relaxed_count,
+            "cop_constraint_active_steps": self.cop_active_count,
+        }

@@ -1,0 +1,554 @@
+r"""The ankle/hip balance strategy as a quadratic program (QP) in the joint torques.
+
+The VMC controllers of thesis ch. 4 compute a desired centre of pressure (COP) with
+eq. (4.1) and *project* it onto the support rectangle after the fact. Here the rectangle,
+a positive normal force, a friction pyramid, the ankle torque limit and the joint ranges
+are hard constraints of one QP, and the hip strategy comes out of the optimisation.
+
+**Dynamics (equality constraints).** With the deck's motion prescribed, the person's
+accelerations ``a`` (9) and the deck-on-foot wrench ``w = [f, τ_O]`` (6; foot frame,
+about the foot origin ``O`` on the sole) are affine in the torques ``τ`` (9)
+(:mod:`rmp_pin.dynamics.deck_dynamics`, thesis eqs. (3.47)–(3.48), exact for a moving deck)::
+
+    M_pp a − τ = −h_p          h = RNEA(q, v, [a_deck, 0]),  M = CRBA(q)
+    w − M_bp a = h_b
+
+The *full* problem (:meth:`BalanceQp.full_problem`) keeps ``x = [a, w, τ]`` (24) with
+these 15 equalities. The *condensed* problem the controller solves
+(:meth:`BalanceQp.condensed_problem`) substitutes them,
+
+    z = [a; w] = S τ + s0,   S = [M_pp⁻¹; M_bp M_pp⁻¹],   s0 = [−M_pp⁻¹ h_p; h_b − M_bp M_pp⁻¹ h_p]
+
+and is the same QP in the 9 torques alone (tested: both give the same torques).
+
+**Hard constraints** (linear in ``z``, hence in ``τ``):
+
+* COP in the rectangle ``[x_min, x_max] × [y_min, y_max]`` (the COP is
+  ``(−τ_Oy / f_z, τ_Ox / f_z)``, :func:`rmp_pin.balance.centre_of_pressure`), multiplied
+  through by ``f_z > 0``::
+
+      x_min f_z ≤ −τ_Oy ≤ x_max f_z,        y_min f_z ≤ τ_Ox ≤ y_max f_z
+
+  *Ankle height.* The moments are about ``O``, the point of the sole under the ankle, not
+  about the ankle: rmp-pin's wrench is the root joint's, and the root (the foot frame) is
+  on the sole, with the ankle ``ankle_height_m`` above it. About the ankle ``A`` the same
+  wrench has ``τ_A = τ_O − (h_a e_z) × f``, i.e. ``τ_Oy = τ_Ay + h_a f_x`` and
+  ``τ_Ox = τ_Ax − h_a f_y``: the ankle height enters through the horizontal force's lever
+  arm, and it is already inside ``τ_O`` (tested with ``ankle_height_m = 0.1``).
+* normal force ``f_z ≥ f_min``; friction pyramid ``|f_x| ≤ μ f_z``, ``|f_y| ≤ μ f_z``;
+* ankle torques ``|τ_ankle| ≤ ankle_torque_limit_nm``; every other joint ``|τ| ≤``
+  :attr:`QpLimits.torque_bound`;
+* joint ranges as acceleration bounds: stopping within the horizon ``T`` from the
+  current ``(q, q̇)`` keeps ``q`` in ``[q_min, q_max]`` when
+
+      2 (q_min − q − q̇ T) / T² ≤ q̈ ≤ 2 (q_max − q − q̇ T) / T²
+
+  (never empty: the width is ``2 (q_max − q_min) / T²``). For the spherical hip, ``q`` is
+  each component of the trunk's rotation vector relative to the leg (``2 sign(w) xyz``,
+  whose rate is the hip's angular velocity to first order), bounded by
+  ``hip_range_fraction · hip_range_rad``.
+
+**Reference: the unconstrained ankle strategy.** Eq. (4.1) places the COP at
+
+    COP_des = ICP − K_p (ICP_des − ICP),     K_p = 0.78  (thesis §4.4)
+
+which on the linear inverted pendulum ``ξ̇ = ω0 (ξ − COP)`` is the capture-point dynamics
+``ξ̇ = −ω0 K_p (ξ − ξ_des)`` (§4.1). With the hip locked (eq. (4.4)) and the leg and the
+mass pairs at their setpoints, the torques ``τ*`` that realise it *exactly* on the moving
+deck solve 9 linear equations in 9 unknowns (``T1 τ* = r1``)::
+
+    −τ_Oy − x_des f_z = 0,   τ_Ox − y_des f_z = 0               (COP at COP_des, 2 rows)
+    a_hip = α_lock = k_hip,p e_hip − k_hip,d ω_hip               (eq. (4.4), 3 rows)
+    a_leg = k_leg,p (l0 − l) − k_leg,d l̇                          (§4.3.2, 1 row)
+    a_mass = k_mass,p (d0 − d) − k_mass,d ḋ                       (3 rows)
+
+(``e_hip`` the rotation vector taking the trunk back to the leg). Their COM acceleration
+``c̈*`` is the exact counterpart of the LIP's ``ω0² (c − COP_des)``.
+
+**Cost.** Stay as close to that strategy as the constraints allow, in the metric of what
+matters for balance::
+
+    min_τ  ½ Σ_i w_i ‖r_i(τ) − r_i(τ*)‖² + ½ w_reg ‖τ − τ*‖²
+
+with the residuals ``r_i``: COM horizontal acceleration (ICP regulation; the horizontal
+force ``f_xy = m c̈_xy + const`` gives it exactly, ``w_com``), hip acceleration
+(upper-body orientation, the hip lock of §4.3.1, ``w_hip``), leg and mass-pair
+accelerations (``w_leg``, ``w_mass``); every task is met at ``τ*``. When no constraint is
+active the solution is ``τ*`` and the COP is eq. (4.1)'s to solver precision. When the COP
+saturates on an edge the ankle can no longer produce ``c̈*``; the cheapest way left to
+accelerate the COM is to rotate the trunk (angular momentum about the COM shifts the
+COP's balance, the hip lunge of §4.3.1) — that trade, ``w_com`` against ``w_hip``, *is*
+the hip strategy, and it comes out of the optimisation.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields
+
+import numpy as np
+import pinocchio as pin
+import qpsolvers
+from numpy.typing import NDArray
+from scipy.linalg.lapack import dgesv, dposv
+
+from controllers.vmc.capture_point_control import CapturePointControl
+from controllers.vmc.gains import CapturePointGains
+from rmp_pin.controller import Observation
+from rmp_pin.exceptions import ParameterError
+from rmp_pin.person.model import (
+    NQ_DECK,
+    NQ_PERSON,
+    NV_DECK,
+    NV_PERSON,
+    Q_ANKLE,
+    Q_HIP,
+    Q_LEG,
+    Q_MASSES,
+    V_ANKLE,
+    V_HIP,
+    V_LEG,
+    V_MASSES,
+)
+from rmp_pin.person.parameters import RmpParameters
+
+#: Number of rows of ``z = [a (9), w (6)]``.
+NZ = NV_PERSON + 6
+#: Index of the wrench inside ``z``.
+W0 = NV_PERSON
+#: Inequality rows: COP (4), normal force (1), friction (4), joint ranges (2 × 9).
+COP_ROWS = slice(0, 4)
+NORMAL_ROW = 4
+FRICTION_ROWS = slice(5, 9)
+RANGE_ROWS = slice(9, 27)  # last: the relaxed problem keeps rows [0, RANGE_ROWS.start)
+N_INEQUALITIES = 27
+
+
+def _check_fields(
+    instance: object, owner: str, bounds: dict[str, tuple[float, float, str]]
+) -> None:
+    for f in fields(instance):  # type: ignore[arg-type]
+        value = getattr(instance, f.name)
+        if f.name not in bounds:
+            continue
+        lo, hi, text = bounds[f.name]
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and lo <= value <= hi):
+            raise ParameterError(f.name, value, text, owner)
+
+
+@dataclass(frozen=True)
+class QpWeights:
+    """Weights of the QP's cost; each multiplies a squared residual so the cost is unitless.
+
+    The ratio ``hip_acceleration / com_acceleration`` sets how hard the hip lunges once
+    the COP saturates: rotating the trunk at ``α`` shifts the COM acceleration by about
+    ``k α`` with ``k = I_trunk / (m h) ≈ 0.16`` (I ≈ 11 kg·m², m = 78 kg, h = 0.87 m), and
+    the optimum makes up the fraction ``k² / (k² + ratio)`` of the COM acceleration the
+    ankle cannot give: 96 % with the default ratio 0.001. Chosen by push recovery on a
+    still deck: with 0.001 the QP recovers from an initial ankle rate of 0.8 rad/s (ICP
+    7 mm past the toe) as the VMC does; with 0.01 it falls. The leg is weighted like the
+    COM (height matters for the ICP), the mass pairs less (they may help, as reaction
+    masses do).
+
+    Attributes:
+        com_acceleration: On the COM's horizontal acceleration [s⁴/m²] (ICP regulation).
+        hip_acceleration: On the hip's angular acceleration [s⁴/rad²] (hip lock).
+        leg_acceleration: On the leg's acceleration [s⁴/m²] (COM height).
+        mass_acceleration: On the mass pairs' accelerations [s⁴/m²].
+        regularisation: On the torques' distance to the unconstrained strategy
+            [1/(N·m)², 1/N²]; keeps the Hessian well conditioned.
+        untasked: On the ankle accelerations [s⁴/rad²] and the wrench's ``f_z``, ``τ_O``
+            [1/N², 1/(N·m)²], which no task sets: makes the *full* problem's Hessian
+            positive definite (both forms carry it, so they stay identical).
+    """
+
+    com_acceleration: float = 1.0
+    hip_acceleration: float = 0.001
+    leg_acceleration: float = 1.0
+    mass_acceleration: float = 0.1
+    regularisation: float = 1e-8
+    untasked: float = 1e-10
+
+    def __post_init__(self) -> None:
+        _check_fields(
+            self, "QpWeights", {f.name: (0.0, 1e6, "0 <= value <= 1e6") for f in fields(self)}
+        )
+        if self.com_acceleration <= 0.0:
+            raise ParameterError("com_acceleration", self.com_acceleration, "> 0", "QpWeights")
+        if self.regularisation <= 0.0:
+            raise ParameterError(
+                "regularisation",
+                self.regularisation,
+                "> 0 (the Hessian must be positive definite)",
+                "QpWeights",
+            )
+
+
+@dataclass(frozen=True)
+class QpLimits:
+    """Hard limits of the QP beside the support rectangle and the ankle torque limit.
+
+    Attributes:
+        friction_coefficient: Static friction coefficient μ of shoe on deck [-]. Default
+            0.5: rubber soles on a wet painted steel deck (0.5–0.8 dry); the balance
+            tasks here ask for ``|f_xy| / f_z`` of a few tenths.
+        min_normal_force_n: Lower bound on the normal force ``f_z`` [N] (the foot stays
+            loaded and the COP defined); default 10 N, about 1.3 % of the weight.
+        torque_bound: Bound on every joint but the ankle [N·m, N]; finite so every
+            backend accepts it, and far beyond what balance asks.
+        range_horizon_s: Horizon ``T`` of the joint-range acceleration bounds [s].
+        hip_range_fraction: Fraction of ``RmpParameters.hip_range_rad`` (the fall limit)
+            each hip rotation-vector component is kept within [-].
+    """
+
+    friction_coefficient: float = 0.5
+    min_normal_force_n: float = 10.0
+    torque_bound: float = 1e4
+    range_horizon_s: float = 0.3
+    hip_range_fraction: float = 0.9
+
+    def __post_init__(self) -> None:
+        _check_fields(
+            self,
+            "QpLimits",
+            {
+                "friction_coefficient": (0.01, 5.0, "0.01 <= value <= 5"),
+                "min_normal_force_n": (0.0, 1e6, "0 <= value <= 1e6 N"),
+                "torque_bound": (1.0, 1e7, "1 <= value <= 1e7 N·m or N"),
+                "range_horizon_s": (1e-3, 10.0, "1e-3 <= value <= 10 s"),
+                "hip_range_fraction": (0.01, 1.0, "0.01 <= value <= 1"),
+            },
+        )
+
+
+@dataclass(frozen=True)
+class QpGains:
+    """Gains of the reference strategy (the tasks' desired accelerations).
+
+    Attributes:
+        capture_point: Eq. (4.1)'s ``K_p`` (0.78), ``ICP_des`` (the point under the ankle)
+            and the tangential-gravity feed-forward, shared with the VMC controllers
+            (:class:`controllers.vmc.gains.CapturePointGains`,
+            :class:`controllers.vmc.capture_point_control.CapturePointControl`): both
+            controllers aim at the same COP, before projection.
+        hip_kp: Hip lock stiffness [1/s²]: eq. (4.4)'s 240 N·m per unit of ``q_dif``
+            (120 N·m/rad) over the trunk's ≈ 11 kg·m² about the hip.
+        hip_kd: Hip lock damping [1/s]: eq. (4.4)'s 90 N·m·s/rad over 11 kg·m².
+        leg_kp: Leg (COM height) stiffness [1/s²] (ω_n = 10 rad/s, as the VMC's leg PD).
+        leg_kd: Leg damping [1/s] (critically damped).
+        mass_kp: Mass-pair stiffness [1/s²] (ω_n = 20 rad/s, as the VMC's mass PDs).
+        mass_kd: Mass-pair damping [1/s] (critically damped).
+    """
+
+    capture_point: CapturePointGains = field(default_factory=CapturePointGains)
+    hip_kp: float = 11.0
+    hip_kd: float = 8.2
+    leg_kp: float = 100.0
+    leg_kd: float = 20.0
+    mass_kp: float = 400.0
+    mass_kd: float = 40.0
+
+    def __post_init__(self) -> None:
+        _check_fields(
+            self,
+            "QpGains",
+            {
+                f.name: (0.0, 1e5, "0 <= value <= 1e5")
+                for f in fields(self)
+                if f.name != "capture_point"
+            },
+        )
+        if not isinstance(self.capture_point, CapturePointGains):
+            raise ParameterError(
+                "capture_point", self.capture_point, "a CapturePointGains", "QpGains"
+            )
+
+
+def hip_rotation_vector(quaternion_xyzw: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Rotation vector of the trunk relative to the leg, small-angle form ``2 sign(w) xyz``."""
+    w = float(quaternion_xyzw[3])
+    return (2.0 if w >= 0.0 else -2.0) * quaternion_xyzw[:3]
+
+
+def _constant_inequalities(parameters: RmpParameters, limits: QpLimits) -> NDArray[np.float64]:
+    """The constant matrix ``G_z`` (27 × 15) of the inequalities ``G_z z ≤ h_z``."""
+    s = parameters.support
+    mu = limits.friction_coefficient
+    g = np.zeros((N_INEQUALITIES, NZ))
+    fx, fy, fz, tx, ty = W0, W0 + 1, W0 + 2, W0 + 3, W0 + 4
+    g[0, ty], g[0, fz] = -1.0, -s.x_max_m  # −τ_y ≤ x_max f_z
+    g[1, ty], g[1, fz] = 1.0, s.x_min_m  # x_min f_z ≤ −τ_y
+    g[2, tx], g[2, fz] = 1.0, -s.y_max_m  # τ_x ≤ y_max f_z
+    g[3, tx], g[3, fz] = -1.0, s.y_min_m  # y_min f_z ≤ τ_x
+    g[NORMAL_ROW, fz] = -1.0  # f_z ≥ f_min
+    for row, (col, sign) in enumerate(((fx, 1.0), (fx, -1.0), (fy, 1.0), (fy, -1.0)), start=5):
+        g[row, col], g[row, fz] = sign, -mu  # ±f ≤ μ f_z
+    g[9:18, :NV_PERSON] = np.eye(NV_PERSON)  # a ≤ a_max
+    g[18:27, :NV_PERSON] = -np.eye(NV_PERSON)  # −a ≤ −a_min
+    return g
+
+
+@dataclass
+class BalanceQp:
+    """One control instant's QP, before condensation (see the module docstring).
+
+    Attributes:
+        selection: ``S`` (15 × 9): ``z = S τ + s0``.
+        offset: ``s0`` (15,).
+        inequality_matrix: ``G_z`` (27 × 15).
+        inequality_bound: ``h_z`` (27,).
+        cost_diagonal: ``D`` (15,): the cost is ``½ (z − z*)ᵀ D (z − z*) + ½ w_reg ‖τ − τ*‖²``.
+        regularisation: ``w_reg``.
+        tau_reference: ``τ*`` (9,), the unconstrained strategy's torques.
+        lower: Torque lower bounds (9,).
+        upper: Torque upper bounds (9,).
+        mass_matrix_person: ``M_pp`` (9 × 9).
+        mass_matrix_coupling: ``M_bp`` (6 × 9).
+        bias: ``h`` (15,), RNEA with the deck's acceleration and zero joint accelerations.
+        cop_desired_in_foot: Eq. (4.1)'s COP (2,) [m].
+        hip_acceleration_lock: ``α_lock`` (3,) [rad/s²].
+    """
+
+    selection: NDArray[np.float64]
+    offset: NDArray[np.float64]
+    inequality_matrix: NDArray[np.float64]
+    inequality_bound: NDArray[np.float64]
+    cost_diagonal: NDArray[np.float64]
+    regularisation: float
+    tau_reference: NDArray[np.float64]
+    lower: NDArray[np.float64]
+    upper: NDArray[np.float64]
+    mass_matrix_person: NDArray[np.float64]
+    mass_matrix_coupling: NDArray[np.float64]
+    bias: NDArray[np.float64]
+    cop_desired_in_foot: NDArray[np.float64]
+    hip_acceleration_lock: NDArray[np.float64]
+
+    def z_of(self, tau: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``[a; w]`` produced by the torques ``tau``."""
+        return self.selection @ tau + self.offset
+
+    def condensed_problem(self, *, joint_ranges: bool = True) -> qpsolvers.Problem:
+        """``min ½ τᵀPτ + qᵀτ  s.t.  Gτ ≤ h, lb ≤ τ ≤ ub`` (the dynamics substituted).
+
+        Args:
+            joint_ranges: Keep the joint-range acceleration rows (:data:`RANGE_ROWS`);
+                ``False`` gives the relaxed problem (9 inequality rows: COP, normal
+                force, friction) the controller retries when the full one fails.
+        """
+        scaled = self.selection * np.sqrt(self.cost_diagonal)[:, None]
+        hessian = scaled.T @ scaled
+        hessian.flat[:: NV_PERSON + 1] += self.regularisation
+        gradient = -(hessian @ self.tau_reference)
+        rows = slice(None) if joint_ranges else slice(0, RANGE_ROWS.start)
+        g_z = self.inequality_matrix[rows]
+        g = g_z @ self.selection
+        h = self.inequality_bound[rows] - g_z @ self.offset
+        return qpsolvers.Problem(hessian, gradient, g, h, None, None, self.lower, self.upper)
+
+    def full_problem(self) -> qpsolvers.Problem:
+        """The same QP in ``x = [a (9), w (6), τ (9)]`` with the dynamics as 15 equalities."""
+        n = NZ + NV_PERSON
+        z_ref = self.z_of(self.tau_reference)
+        hessian = np.zeros((n, n))
+        hessian[:NZ, :NZ] = np.diag(self.cost_diagonal)
+        hessian[NZ:, NZ:] = self.regularisation * np.eye(NV_PERSON)
+        gradient = -np.concatenate(
+            [self.cost_diagonal * z_ref, self.regularisation * self.tau_reference]
+        )
+        g = np.hstack([self.inequality_matrix, np.zeros((N_INEQUALITIES, NV_PERSON))])
+        a_eq = np.zeros((NZ, n))
+        a_eq[:NV_PERSON, :NV_PERSON] = self.mass_matrix_person
+        a_eq[:NV_PERSON, NZ:] = -np.eye(NV_PERSON)
+        a_eq[NV_PERSON:, :NV_PERSON] = -self.mass_matrix_coupling
+        a_eq[NV_PERSON:, NV_PERSON:NZ] = np.eye(6)
+        b_eq = np.concatenate([-self.bias[NV_DECK:], self.bias[:NV_DECK]])
+        big = np.full(NZ, 1e9)
+        lb = np.concatenate([-big, self.lower])
+        ub = np.concatenate([big, self.upper])
+        return qpsolvers.Problem(hessian, gradient, g, self.inequality_bound, a_eq, b_eq, lb, ub)
+
+
+class QpFormulation:
+    """Builds the :class:`BalanceQp` of an observation (see the module docstring).
+
+    Args:
+        parameters: The person (support rectangle, torque limit, joint ranges).
+        weights: Cost weights.
+        limits: Friction, normal force, torque bound, range horizon.
+        gains: Reference strategy gains (eq. (4.1), eq. (4.4), setpoints).
+        use_hip: ``False`` for the inverted pendulum (thesis §5.1): hip torques are 0,
+            the hip lock is dropped and no hip strategy exists.
+    """
+
+    def __init__(
+        self,
+        parameters: RmpParameters,
+        weights: QpWeights | None = None,
+        limits: QpLimits | None = None,
+        gains: QpGains | None = None,
+        *,
+        use_hip: bool = True,
+    ) -> None:
+        self.parameters = parameters
+        self.weights = weights or QpWeights()
+        self.limits = limits or QpLimits()
+        self.gains = gains or QpGains()
+        self.use_hip = use_hip
+        p, w, lim = parameters, self.weights, self.limits
+        support = p.support
+        self.capture_point_control = CapturePointControl(self.gains.capture_point, support)
+        self._inequality_matrix = _constant_inequalities(p, lim)
+        self._inequality_bound = np.zeros(N_INEQUALITIES)
+        self._inequality_bound[NORMAL_ROW] = -lim.min_normal_force_n
+        diag = np.full(NZ, w.untasked)
+        diag[V_LEG] = w.leg_acceleration
+        diag[V_HIP] = w.hip_acceleration if use_hip else w.untasked
+        diag[V_MASSES] = w.mass_acceleration
+        diag[W0 : W0 + 2] = w.com_acceleration / p.total_mass_kg**2  # f_xy = m c̈_xy + const
+        self._cost_diagonal = diag
+        self.lower = np.full(NV_PERSON, -lim.torque_bound)
+        self.upper = np.full(NV_PERSON, lim.torque_bound)
+        self.lower[V_ANKLE] = -p.ankle_torque_limit_nm
+        self.upper[V_ANKLE] = p.ankle_torque_limit_nm
+        if not use_hip:
+            self.lower[V_HIP] = 0.0
+            self.upper[V_HIP] = 0.0
+        # Joint ranges (position bounds of every velocity coordinate).
+        hip = lim.hip_range_fraction * p.hip_range_rad
+        self._q_min = np.array(
+            [-p.ankle_range_rad] * 2
+            + [p.leg_range_m[0]]
+            + [-hip] * 3
+            + [p.mass_distance_range_m[0]] * 3
+        )
+        self._q_max = np.array(
+            [p.ankle_range_rad] * 2
+            + [p.leg_range_m[1]]
+            + [hip] * 3
+            + [p.mass_distance_range_m[1]] * 3
+        )
+        self._setpoint_masses = np.asarray(p.mass_distances_m)
+        # Workspace.
+        self._q = np.zeros(NQ_DECK + NQ_PERSON)
+        self._v = np.zeros(NV_DECK + NV_PERSON)
+        self._a = np.zeros(NV_DECK + NV_PERSON)
+        self._rhs = np.zeros((NV_PERSON, NV_PERSON + 1))
+        self._task = np.zeros((NV_PERSON, NZ))
+        self._task[2:, 2:NV_PERSON] = np.eye(NV_PERSON - 2)
+
+    def coordinates(self, q_person: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Position of each velocity coordinate (hip: rotation vector) (9,)."""
+        out = np.empty(NV_PERSON)
+        out[V_ANKLE] = q_person[Q_ANKLE]
+        out[V_LEG] = q_person[Q_LEG]
+        out[V_HIP] = hip_rotation_vector(q_person[Q_HIP])
+        out[V_MASSES] = q_person[Q_MASSES]
+        return out
+
+    def cop_desired(self, observation: Observation) -> NDArray[np.float64]:
+        """Thesis eq. (4.1) with the tangential-gravity feed-forward, *not* projected [m].
+
+        ``COP_des = ICP − K_p (ICP_des − ICP) + (h / g_n) g_t``
+        (:class:`controllers.vmc.capture_point_control.CapturePointControl`).
+        """
+        icp = observation.capture_point_in_foot
+        target = self.capture_point_control.desired_cop(
+            float(icp[0]),
+            float(icp[1]),
+            float(observation.com.position_com_in_foot[2]),
+            tuple(observation.apparent_gravity_in_foot),
+        )
+        return np.array([target.unprojected_x_m, target.unprojected_y_m])
+
+    def build(self, observation: Observation) -> BalanceQp:
+        """The QP of one control instant.
+
+        Raises:
+            numpy.linalg.LinAlgError: The mass matrix is not positive definite or the
+                reference strategy's equations are singular (the controller catches it).
+        """
+        rmp = observation.rmp
+        model, data = rmp.model, rmp.data
+        deck = observation.deck
+        q_p, v_p = observation.q_person, observation.v_person
+        q = self._q
+        q[:3] = deck.position_foot_in_world
+        q[3:NQ_DECK] = pin.Quaternion(deck.rotation_foot_to_world).coeffs()
+        q[NQ_DECK:] = q_p
+        v = self._v
+        v[:NV_DECK] = deck.velocity_foot_local
+        v[NV_DECK:] = v_p
+        self._a[:NV_DECK] = deck.acceleration_foot_local
+        bias = pin.rnea(model, data, q, v, self._a)
+        mass = pin.crba(model, data, q)
+        m_pp = mass[NV_DECK:, NV_DECK:]
+        m_bp = mass[:NV_DECK, NV_DECK:]
+        rhs = self._rhs
+        rhs[:, :NV_PERSON] = np.eye(NV_PERSON)
+        rhs[:, NV_PERSON] = bias[NV_DECK:]
+        _, sol, info = dposv(m_pp, rhs)
+        if info != 0:
+            raise np.linalg.LinAlgError(f"M_pp is not positive definite (dposv info {info})")
+        m_inv, m_inv_h = sol[:, :NV_PERSON], sol[:, NV_PERSON]
+        selection = np.empty((NZ, NV_PERSON))
+        selection[:NV_PERSON] = m_inv
+        selection[NV_PERSON:] = m_bp @ m_inv
+        offset = np.empty(NZ)
+        offset[:NV_PERSON] = -m_inv_h
+        offset[NV_PERSON:] = bias[:NV_DECK] - m_bp @ m_inv_h
+
+        # Desired accelerations of the tasks.
+        g = self.gains
+        coords = self.coordinates(q_p)
+        hip_lock = -g.hip_kp * coords[V_HIP] - g.hip_kd * v_p[V_HIP]
+        desired = np.empty(NV_PERSON - 2)
+        desired[0] = (
+            g.leg_kp * (self.parameters.leg_length_m - coords[V_LEG]) - g.leg_kd * v_p[V_LEG]
+        )
+        desired[1:4] = hip_lock
+        desired[4:7] = (
+            g.mass_kp * (self._setpoint_masses - coords[V_MASSES]) - g.mass_kd * v_p[V_MASSES]
+        )
+
+        # Reference: the 9 × 9 system T1 τ* = r1 (module docstring).
+        cop_des = self.cop_desired(observation)
+        task = self._task
+        task[0, W0 + 4], task[0, W0 + 2] = -1.0, -cop_des[0]
+        task[1, W0 + 3], task[1, W0 + 2] = 1.0, -cop_des[1]
+        t1 = task @ selection
+        r1 = np.empty(NV_PERSON)
+        r1[:2] = 0.0
+        r1[2:] = desired
+        r1 -= task @ offset
+        if not self.use_hip:
+            t1[3:6] = 0.0
+            t1[3:6, V_HIP] = np.eye(3)
+            r1[3:6] = 0.0
+        _, _, tau_ref, info = dgesv(t1, r1)
+        if info != 0:
+            raise np.linalg.LinAlgError(f"the reference strategy is singular (dgesv {info})")
+
+        # Joint ranges as acceleration bounds.
+        horizon = self.limits.range_horizon_s
+        drift = coords + v_p * horizon
+        scale = 2.0 / horizon**2
+        h = self._inequality_bound.copy()
+        h[9:18] = scale * (self._q_max - drift)
+        h[18:27] = -scale * (self._q_min - drift)
+        return BalanceQp(
+            selection,
+            offset,
+            self._inequality_matrix,
+            h,
+            self._cost_diagonal,
+            self.weights.regularisation,
+            tau_ref,
+            self.lower,
+            self.upper,
+            m_pp.copy(),
+            m_bp.copy(),
+            bias,
+            cop_des,
+            hip_lock if self.use_hip else np.zeros(3),
+        )

@@ -1,0 +1,154 @@
+"""The ankle/hip strategy (the RMP's controller, thesis ch. 4, Figure 4.3).
+
+The five components of Figure 4.3: (1) the ICP, (2) the desired COP from eq. (4.1),
+(3) upper-body orientation control, (4) gravity compensation, (5) joint torques by VMC
+through the VTP Jacobians in the sagittal and the frontal plane. Components 1, 2, 4 and
+5 are those of :class:`controllers.vmc.ankle_strategy.AnkleStrategyController`; this module
+adds component 3 (§4.3.1), a two-state machine:
+
+``"ankle"`` — hip locked
+    while the ICP is inside the support rectangle, the spherical hip is held at the
+    desired orientation by the PD of eq. (4.4), ``τ_tr = Kp q_dif + Kd (0 − q̇)``
+    (``Kp = 240``, ``Kd = 90``), with the quaternion difference of §4.3.1,
+    ``q_dif = q_w q_des,xyz − q_des,w q_xyz − q_xyz × q_des,xyz``: the vector part of
+    ``q⁻¹ ⊗ q_des``, the rotation from the current to the desired orientation, in the
+    trunk frame. (The printed formula has the two quaternions' roles exchanged, which
+    with ``τ = +Kp q_dif`` would push the trunk away from the setpoint; we keep the sign
+    that restores it.) ``q`` is the hip joint's quaternion, the trunk relative to the leg,
+    and ``q̇`` the joint's velocity, also in the trunk frame.
+``"ankle_hip"`` — lunge
+    as soon as the ICP leaves the rectangle (an MII for the RMP, §5.5): a virtual torque
+    on the trunk from the ICP error, ``τ_tr = Kp (ICP_des − ICP)`` (§4.3.1). The thesis's
+    3 × 1 torque has one component per horizontal ICP coordinate; in our axes the forward
+    error drives the torque about y and the lateral error the torque about x, with the
+    signs that bend the trunk toward the fall, whose reaction pushes the COM back:
+    ``τ_tr = Kp (d_y, −d_x, ·)``, ``d = ICP_des − ICP``, foot frame, each limited to
+    ``HipGains.lunge_torque_limit_nm``. The vertical component keeps the lock PD (yaw
+    plays no part in balance). The COP meanwhile sits on the edge (eq. (4.1) projected),
+    the ankle giving all it can. The strategy returns to ``"ankle"`` only once the ICP is
+    back inside by ``HipGains.hysteresis_m`` on every edge.
+
+The virtual trunk torque enters the VTP condition, so the ankle compensates the hip's
+reaction and the COP stays where eq. (4.1) put it (:mod:`controllers.vmc.virtual_model_control`).
+All vectors are in the foot frame except the joint-level quantities named ``_in_trunk``.
+"""
+
+from __future__ import annotations
+
+from controllers.vmc.ankle_strategy import AnkleStrategyController
+from controllers.vmc.gains import CapturePointGains, HipGains, PrismaticPdGains
+from controllers.vmc.leg_kinematics import LegKinematics, Vector3
+from rmp_pin.balance import contains
+from rmp_pin.exceptions import ParameterError
+from rmp_pin.person.model import Q_HIP, V_HIP
+from rmp_pin.person.parameters import RmpParameters
+
+
+def quaternion_difference(
+    q_xyzw: tuple[float, float, float, float], q_desired_xyzw: tuple[float, float, float, float]
+) -> Vector3:
+    """``vec(q⁻¹ ⊗ q_des)`` (thesis §4.3.1), on the shorter of the two arcs.
+
+    ``sin(θ/2)`` times the axis of the rotation from ``q`` to ``q_des``, in ``q``'s frame.
+    """
+    x, y, z, w = q_xyzw
+    dx, dy, dz, dw = q_desired_xyzw
+    if x * dx + y * dy + z * dz + w * dw < 0.0:  # the same rotation, shorter way round
+        dx, dy, dz, dw = -dx, -dy, -dz, -dw
+    # w q_des − w_des q − q × q_des
+    return (
+        w * dx - dw * x - (y * dz - z * dy),
+        w * dy - dw * y - (z * dx - x * dz),
+        w * dz - dw * z - (x * dy - y * dx),
+    )
+
+
+IDENTITY_XYZW = (0.0, 0.0, 0.0, 1.0)
+
+
+class AnkleHipController(AnkleStrategyController):
+    """The RMP's ankle/hip strategy (thesis ch. 4); see the module docstring.
+
+    Args:
+        parameters: The person's parameters.
+        capture_point_gains: Eq. (4.1) (thesis §4.4).
+        prismatic_gains: Leg and mass-pair PDs (ours).
+        hip_gains: Eq. (4.4) (thesis §4.4), lunge gain and hysteresis (ours).
+        geometry: VMC variant, ``"exact"`` (default) or ``"thesis"``.
+    """
+
+    name = "ankle_hip"
+
+    def __init__(
+        self,
+        parameters: RmpParameters | None = None,
+        capture_point_gains: CapturePointGains | None = None,
+        prismatic_gains: PrismaticPdGains | None = None,
+        hip_gains: HipGains | None = None,
+        geometry: str = "exact",
+    ) -> None:
+        super().__init__(parameters, capture_point_gains, prismatic_gains, geometry)
+        self.hip_gains = hip_gains or HipGains()
+        support, g = self.parameters.support, self.capture_point_gains
+        room = min(
+            g.desired_capture_point_x_m - support.x_min_m,
+            support.x_max_m - g.desired_capture_point_x_m,
+            g.desired_capture_point_y_m - support.y_min_m,
+            support.y_max_m - g.desired_capture_point_y_m,
+        )
+        if not (self.hip_gains.hysteresis_m < room):
+            raise ParameterError(
+                "hysteresis_m",
+                self.hip_gains.hysteresis_m,
+                f"< {room:g} m, the distance from ICP_des to the nearest "
+                "support edge (else the ankle strategy never resumes)",
+                "HipGains",
+            )
+        self.lunging = False
+
+    def reset(self) -> None:
+        """Back to the ankle strategy with the hip locked."""
+        self.lunging = False
+
+    def _trunk_torque(
+        self,
+        q_person: list[float],
+        v_person: list[float],
+        kinematics: LegKinematics,
+        icp_x_m: float,
+        icp_y_m: float,
+    ) -> tuple[Vector3, str]:
+        h = self.hip_gains
+        s = self.parameters.support
+        margin = h.hysteresis_m if self.lunging else 0.0
+        self.lunging = not contains(s, (icp_x_m, icp_y_m), margin)
+        i, j = Q_HIP.start, V_HIP.start
+        diff = quaternion_difference(
+            (q_person[i], q_person[i + 1], q_person[i + 2], q_person[i + 3]), IDENTITY_XYZW
+        )
+        lock_in_trunk = (
+            h.lock_kp * diff[0] - h.lock_kd * v_person[j],
+            h.lock_kp * diff[1] - h.lock_kd * v_person[j + 1],
+            h.lock_kp * diff[2] - h.lock_kd * v_person[j + 2],
+        )
+        lock = kinematics.trunk_to_foot(lock_in_trunk)
+        if not self.lunging:
+            return lock, "ankle"
+        g = self.capture_point_gains
+        d_x = g.desired_capture_point_x_m - icp_x_m
+        d_y = g.desired_capture_point_y_m - icp_y_m
+        limit = h.lunge_torque_limit_nm
+        return (
+            (
+                min(max(h.lunge_kp * d_y, -limit), limit),
+                min(max(-h.lunge_kp * d_x, -limit), limit),
+                lock[2],
+            ),
+            "ankle_hip",
+        )
+
+    def describe(self) -> dict[str, object]:
+        """Name, gains and VMC variant."""
+        out = super().describe()
+        out["hip_gains"] = vars(self.hip_gains)
+        return out

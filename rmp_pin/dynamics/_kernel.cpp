@@ -1,0 +1,295 @@
+// _rmp_pin_kernel: one RK4 (RKMK) step of the person on a prescribed deck, in compiled code.
+//
+// The same arithmetic as rmp_pin/dynamics/integrators.py (_rk4_step, dexpinv_hip) and
+// rmp_pin/dynamics/deck_dynamics.py (_solve), on the same Pinocchio model: Python describes its model
+// joint by joint (rmp_pin/dynamics/kernel.py) and this module rebuilds it with Pinocchio's own
+// C++ API (addJoint, appendBodyToJoint, transformJointIntoMimic), then calls Pinocchio's
+// rnea, crba and integrate. Nothing of the dynamics is written here; what is ours is the
+// partitioned solve (eq. (3.48)), the RKMK stages and the SO(3) dexpinv, line for line as
+// in the Python modules. Pinocchio is used header-only: no binary coupling to the pin
+// wheel installed beside it.
+//
+// Frames and layout (rmp_pin/person/model.py): q = [deck (7), person (10)], v = [deck (6),
+// person (9)]; the deck's velocity and acceleration are the foot frame's, local,
+// [linear, angular].
+
+#include <pinocchio/multibody.hpp>
+#include <pinocchio/algorithm/center-of-mass.hpp>
+#include <pinocchio/algorithm/crba.hpp>
+#include <pinocchio/algorithm/joint-configuration.hpp>
+#include <pinocchio/algorithm/model.hpp>
+#include <pinocchio/algorithm/rnea.hpp>
+
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <vector>
+
+namespace py = pybind11;
+
+namespace {
+
+using Model = pinocchio::Model;
+using Data = pinocchio::Data;
+using Vec = Eigen::VectorXd;
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+constexpr int kNqDeck = 7;
+constexpr int kNvDeck = 6;
+constexpr int kNqPerson = 10;
+constexpr int kNvPerson = 9;
+
+// (kind, name, parent, placement 4x4, mass, lever (3), rotational inertia 3x3 about the
+// COM, axis (3): used by the unaligned revolute joint only)
+using JointSpec =
+    std::tuple<std::string, std::string, int, Eigen::Matrix4d, double, Eigen::Vector3d,
+               Eigen::Matrix3d, Eigen::Vector3d>;
+// (primary name, secondary name, scaling, offset)
+using MimicSpec = std::tuple<std::string, std::string, double, double>;
+
+pinocchio::JointModel joint_of_kind(const std::string& kind, const Eigen::Vector3d& axis) {
+  if (kind == "JointModelFreeFlyer") return pinocchio::JointModelFreeFlyer();
+  // Zero axis: the welded joint of rmp_pin.person.planar_rmp_model.
+  if (kind == "JointModelRevoluteUnaligned") return pinocchio::JointModelRevoluteUnaligned(axis);
+  if (kind == "JointModelSpherical") return pinocchio::JointModelSpherical();
+  if (kind == "JointModelRX") return pinocchio::JointModelRX();
+  if (kind == "JointModelRY") return pinocchio::JointModelRY();
+  if (kind == "JointModelRZ") return pinocchio::JointModelRZ();
+  if (kind == "JointModelPX") return pinocchio::JointModelPX();
+  if (kind == "JointModelPY") return pinocchio::JointModelPY();
+  if (kind == "JointModelPZ") return pinocchio::JointModelPZ();
+  throw std::invalid_argument("_rmp_pin_kernel: unsupported joint kind " + kind);
+}
+
+Model build_model(const std::vector<JointSpec>& joints, const std::vector<MimicSpec>& mimics,
+                  const Eigen::Vector3d& gravity, const Vec& armature) {
+  Model model;
+  for (const auto& [kind, name, parent, placement, mass, lever, inertia, axis] : joints) {
+    const pinocchio::SE3 frame(Eigen::Matrix3d(placement.topLeftCorner<3, 3>()),
+                               Eigen::Vector3d(placement.topRightCorner<3, 1>()));
+    const auto id = model.addJoint(static_cast<pinocchio::JointIndex>(parent),
+                                   joint_of_kind(kind, axis), frame, name);
+    model.appendBodyToJoint(id, pinocchio::Inertia(mass, lever, inertia),
+                            pinocchio::SE3::Identity());
+  }
+  for (const auto& [primary, secondary, scaling, offset] : mimics) {
+    Model mimicked;
+    pinocchio::transformJointIntoMimic(model, model.getJointId(primary),
+                                       model.getJointId(secondary), scaling, offset, mimicked);
+    model = mimicked;
+  }
+  model.gravity = pinocchio::Motion(gravity, Eigen::Vector3d::Zero());
+  if (armature.size() != model.nv) {
+    throw std::invalid_argument("_rmp_pin_kernel: armature has the wrong size");
+  }
+  model.armature = armature;
+  return model;
+}
+
+class Kernel {
+ public:
+  Kernel(const std::vector<JointSpec>& joints, const std::vector<MimicSpec>& mimics,
+         const std::vector<JointSpec>& person_joints,
+         const std::vector<MimicSpec>& person_mimics, const Eigen::Vector3d& gravity,
+         const Vec& armature, const Vec& person_armature)
+      : model_(build_model(joints, mimics, gravity, armature)),
+        person_model_(build_model(person_joints, person_mimics, gravity, person_armature)),
+        data_(model_),
+        com_data_(model_),
+        q_full_(Vec::Zero(kNqDeck + kNqPerson)),
+        v_full_(Vec::Zero(kNvDeck + kNvPerson)),
+        a_full_(Vec::Zero(kNvDeck + kNvPerson)),
+        q_com_(Vec::Zero(kNqDeck + kNqPerson)),
+        v_com_(Vec::Zero(kNvDeck + kNvPerson)) {
+    q_com_[6] = 1.0;  // identity deck quaternion (x, y, z, w)
+    if (model_.nq != kNqDeck + kNqPerson || model_.nv != kNvDeck + kNvPerson ||
+        person_model_.nq != kNqPerson || person_model_.nv != kNvPerson) {
+      throw std::invalid_argument("_rmp_pin_kernel: unexpected model size");
+    }
+  }
+
+  // The deck's states at the integrator's stage times, rows in time order (copied).
+  void set_deck(const RowMatrix& q, const RowMatrix& v, const RowMatrix& a) {
+    if (q.cols() != kNqDeck || v.cols() != kNvDeck || a.cols() != kNvDeck ||
+        v.rows() != q.rows() || a.rows() != q.rows()) {
+      throw std::invalid_argument("_rmp_pin_kernel: deck samples must be (n,7), (n,6), (n,6)");
+    }
+    deck_q_ = q;
+    deck_v_ = v;
+    deck_a_ = a;
+  }
+
+  // (a_person (9), wrench_deck_on_foot (6)) at deck sample i, as dynamics.forward_dynamics_full.
+  std::tuple<Vec, Vec> dynamics(Eigen::Index i, const Eigen::Ref<const Vec>& q,
+                                const Eigen::Ref<const Vec>& v,
+                                const Eigen::Ref<const Vec>& tau) {
+    check_person(q, v, tau);
+    Vec a_p = accel(i, q, v, tau);
+    Vec wrench = data_.tau.head<kNvDeck>() +
+                 data_.M.topRightCorner<kNvDeck, kNvPerson>() * a_p;
+    return {std::move(a_p), std::move(wrench)};
+  }
+
+  // (COM position, COM velocity) relative to the foot frame, as balance.com_in_foot: the
+  // whole model's centre of mass with the deck frame at the origin, at rest.
+  std::tuple<Eigen::Vector3d, Eigen::Vector3d> com(const Eigen::Ref<const Vec>& q,
+                                                   const Eigen::Ref<const Vec>& v) {
+    if (q.size() != kNqPerson || v.size() != kNvPerson) {
+      throw std::invalid_argument("_rmp_pin_kernel: q_person (10), v_person (9)");
+    }
+    q_com_.tail<kNqPerson>() = q;
+    v_com_.tail<kNvPerson>() = v;
+    pinocchio::centerOfMass(model_, com_data_, q_com_, v_com_);
+    return {com_data_.com[0], com_data_.vcom[0]};
+  }
+
+  // n_sub RK4 steps of h from deck sample i0 (samples on the half-step grid); a1 is the
+  // acceleration at (i0, q, v) if the caller has it. Returns (q, v).
+  std::tuple<Vec, Vec> rk4(Eigen::Index i0, int n_sub, double h, const Eigen::Ref<const Vec>& q0,
+                           const Eigen::Ref<const Vec>& v0, const Eigen::Ref<const Vec>& tau,
+                           const std::optional<Vec>& a1_given) {
+    check_person(q0, v0, tau);
+    if (n_sub < 1 || i0 < 0 || i0 + 2 * n_sub >= deck_q_.rows()) {
+      throw std::out_of_range("_rmp_pin_kernel: RK4 steps run past the deck samples");
+    }
+    Vec q = q0, v = v0;
+    const double half = 0.5 * h, sixth = h / 6.0;
+    Vec a1(kNvPerson), a2(kNvPerson), a3(kNvPerson), a4(kNvPerson), k2(kNvPerson),
+        k3(kNvPerson), k4(kNvPerson), psi(kNvPerson), vel(kNvPerson), qs(kNqPerson);
+    for (int s = 0; s < n_sub; ++s) {
+      const Eigen::Index i = i0 + 2 * s;
+      if (s == 0 && a1_given) {
+        if (a1_given->size() != kNvPerson) {
+          throw std::invalid_argument("_rmp_pin_kernel: a1 must have 9 entries");
+        }
+        a1 = *a1_given;
+      } else {
+        a1 = accel(i, q, v, tau);
+      }
+      psi = half * v;
+      vel = v + half * a1;
+      pinocchio::integrate(person_model_, q, psi, qs);
+      a2 = accel(i + 1, qs, vel, tau);
+      dexpinv_hip(psi, vel, k2);
+      psi = half * k2;
+      vel = v + half * a2;
+      pinocchio::integrate(person_model_, q, psi, qs);
+      a3 = accel(i + 1, qs, vel, tau);
+      dexpinv_hip(psi, vel, k3);
+      psi = h * k3;
+      vel = v + h * a3;
+      pinocchio::integrate(person_model_, q, psi, qs);
+      a4 = accel(i + 2, qs, vel, tau);
+      dexpinv_hip(psi, vel, k4);
+      // sixth (v + 2 (k2 + k3) + k4) and v + sixth (a1 + 2 (a2 + a3) + a4), in the order
+      // of integrators._rk4_step.
+      psi = k2 + k3;
+      psi *= 2.0;
+      psi += v;
+      psi += k4;
+      psi *= sixth;
+      vel = a2 + a3;
+      vel *= 2.0;
+      vel += a1;
+      vel += a4;
+      vel *= sixth;
+      vel += v;
+      pinocchio::integrate(person_model_, q, psi, qs);
+      q = qs;
+      v = vel;
+    }
+    return {std::move(q), std::move(v)};
+  }
+
+ private:
+  void check_person(const Eigen::Ref<const Vec>& q, const Eigen::Ref<const Vec>& v,
+                    const Eigen::Ref<const Vec>& tau) const {
+    if (q.size() != kNqPerson || v.size() != kNvPerson || tau.size() != kNvPerson) {
+      throw std::invalid_argument("_rmp_pin_kernel: q_person (10), v_person (9), tau (9)");
+    }
+  }
+
+  // dynamics._solve: a_p = M_pp⁻¹ (τ − RNEA(q, v, [a_deck, 0])_p); leaves bias in data_.tau
+  // and the mass matrix (upper triangle) in data_.M.
+  Vec accel(Eigen::Index i, const Eigen::Ref<const Vec>& q, const Eigen::Ref<const Vec>& v,
+            const Eigen::Ref<const Vec>& tau) {
+    if (i < 0 || i >= deck_q_.rows()) {
+      throw std::out_of_range("_rmp_pin_kernel: deck sample index out of range");
+    }
+    q_full_.head<kNqDeck>() = deck_q_.row(i).transpose();
+    q_full_.tail<kNqPerson>() = q;
+    v_full_.head<kNvDeck>() = deck_v_.row(i).transpose();
+    v_full_.tail<kNvPerson>() = v;
+    a_full_.head<kNvDeck>() = deck_a_.row(i).transpose();
+    pinocchio::rnea(model_, data_, q_full_, v_full_, a_full_);
+    pinocchio::crba(model_, data_, q_full_);
+    Eigen::LLT<Eigen::Matrix<double, kNvPerson, kNvPerson>, Eigen::Upper> llt(
+        data_.M.bottomRightCorner<kNvPerson, kNvPerson>());
+    if (llt.info() != Eigen::Success) {
+      throw std::runtime_error(
+          "the person's mass matrix is not positive definite (Eigen LLT failed)");
+    }
+    return llt.solve(tau - data_.tau.tail<kNvPerson>());
+  }
+
+  // integrators.dexpinv_hip: identity but for the hip block (v indices 3..5 of the person).
+  static void dexpinv_hip(const Vec& psi, const Vec& velocity, Vec& out) {
+    out = velocity;
+    const double px = psi[3], py = psi[4], pz = psi[5];
+    const double theta2 = px * px + py * py + pz * pz;
+    if (theta2 < 1e-16) return;
+    if (!std::isfinite(theta2)) {
+      throw std::runtime_error("the hip's rotation became non-finite: the state diverged");
+    }
+    double c;
+    if (theta2 < 1e-6) {
+      c = 1.0 / 12.0 + theta2 / 720.0;
+    } else {
+      const double theta = std::sqrt(theta2);
+      const double half = 0.5 * theta;
+      c = (1.0 - half * std::cos(half) / std::sin(half)) / theta2;
+    }
+    const double wx = velocity[3], wy = velocity[4], wz = velocity[5];
+    const double ax = py * wz - pz * wy, ay = pz * wx - px * wz, az = px * wy - py * wx;
+    const double bx = py * az - pz * ay, by = pz * ax - px * az, bz = px * ay - py * ax;
+    out[3] = wx + 0.5 * ax + c * bx;
+    out[4] = wy + 0.5 * ay + c * by;
+    out[5] = wz + 0.5 * az + c * bz;
+  }
+
+  Model model_;
+  Model person_model_;
+  Data data_;
+  Data com_data_;
+  Vec q_full_, v_full_, a_full_, q_com_, v_com_;
+  RowMatrix deck_q_, deck_v_, deck_a_;
+};
+
+}  // namespace
+
+PYBIND11_MODULE(_rmp_pin_kernel, m) {
+  m.doc() = "One control period of the RMP's dynamics in compiled code (see rmp_pin.dynamics.kernel).";
+  m.attr("PINOCCHIO_VERSION") = PINOCCHIO_VERSION;
+  // Bumped whenever this module's interface changes: rmp_pin.dynamics.kernel refuses another.
+  m.attr("INTERFACE_VERSION") = 3;
+  py::class_<Kernel>(m, "Kernel")
+      .def(py::init<const std::vector<JointSpec>&, const std::vector<MimicSpec>&,
+                    const std::vector<JointSpec>&, const std::vector<MimicSpec>&,
+                    const Eigen::Vector3d&, const Vec&, const Vec&>(),
+           py::arg("joints"), py::arg("mimics"), py::arg("person_joints"),
+           py::arg("person_mimics"), py::arg("gravity"), py::arg("armature"),
+           py::arg("person_armature"))
+      .def("set_deck", &Kernel::set_deck, py::arg("q"), py::arg("v"), py::arg("a"))
+      .def("dynamics", &Kernel::dynamics, py::arg("i"), py::arg("q"), py::arg("v"),
+           py::arg("tau"))
+      .def("com", &Kernel::com, py::arg("q"), py::arg("v"))
+      .def("rk4", &Kernel::rk4, py::arg("i0"), py::arg("n_sub"), py::arg("h"), py::arg("q"),
+           py::arg("v"), py::arg("tau"), py::arg("a1") = py::none());
+}

@@ -1,0 +1,273 @@
+"""The person's foot frame on the moving deck: pose, velocity and acceleration in the world.
+
+Frames:
+
+* **ship** — see :mod:`rmp_pin.motion.ship_motion` (x bow, y port, z up).
+* **foot** — fixed to the deck at ``deck_point_in_ship_m``, z along the ship's z,
+  yawed about it by the stance angle: ``R_foot_to_ship = Rz(stance)``. Stance 0 faces the
+  bow, +45° and +90° turn toward port (thesis Appendix C). Person axes: x forward,
+  y to the person's left, z up. The foot frame is the root of the person's model.
+
+Velocities and accelerations follow Pinocchio's conventions for a free-flyer root
+(linear part first, then angular):
+
+* ``velocity_foot_local = [R_foot_to_worldᵀ ṗ, ω]`` with ``ω`` expressed in the foot frame;
+* ``acceleration_foot_local`` is its time derivative *component-wise in the moving
+  frame*: ``[R_foot_to_worldᵀ p̈ − ω × v_lin, ω̇]``; the classical acceleration of the
+  foot origin is ``a_lin + ω × v_lin``.
+
+These are exactly consistent with each other because they come from the ship
+displacements' exact derivatives through rigid-body kinematics (tested by finite
+differences in ``tests/test_deck_motion.py``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike, NDArray
+
+from rmp_pin.exceptions import ParameterError
+from rmp_pin.motion.ship_motion import ShipMotion
+
+
+@dataclass(frozen=True)
+class DeckTrajectory:
+    """The foot frame sampled at ``n`` times (all arrays have ``n`` rows).
+
+    Attributes:
+        time_s: Times [s], shape (n,).
+        position_foot_in_world: Foot origin [m], shape (n, 3).
+        rotation_foot_to_world: Rotation matrices, shape (n, 3, 3).
+        velocity_foot_local: Spatial velocity in the foot frame [m/s, rad/s], (n, 6).
+        acceleration_foot_local: Its time derivative in the foot frame [m/s², rad/s²], (n, 6).
+    """
+
+    time_s: NDArray[np.float64]
+    position_foot_in_world: NDArray[np.float64]
+    rotation_foot_to_world: NDArray[np.float64]
+    velocity_foot_local: NDArray[np.float64]
+    acceleration_foot_local: NDArray[np.float64]
+
+    def __len__(self) -> int:
+        return int(self.time_s.shape[0])
+
+    def configuration(self) -> NDArray[np.float64]:
+        """Pinocchio free-flyer configurations ``[x, y, z, qx, qy, qz, qw]``, shape (n, 7)."""
+        return np.hstack(
+            [self.position_foot_in_world, rotation_to_quaternion_xyzw(self.rotation_foot_to_world)]
+        )
+
+    def state(self, index: int) -> DeckState:
+        """The sample at ``index`` as a :class:`DeckState`."""
+        return DeckState(
+            time_s=float(self.time_s[index]),
+            position_foot_in_world=self.position_foot_in_world[index],
+            rotation_foot_to_world=self.rotation_foot_to_world[index],
+            velocity_foot_local=self.velocity_foot_local[index],
+            acceleration_foot_local=self.acceleration_foot_local[index],
+        )
+
+
+@dataclass(frozen=True)
+class DeckState:
+    """The foot frame at one time (see :class:`DeckTrajectory` for the fields)."""
+
+    time_s: float
+    position_foot_in_world: NDArray[np.float64]
+    rotation_foot_to_world: NDArray[np.float64]
+    velocity_foot_local: NDArray[np.float64]
+    acceleration_foot_local: NDArray[np.float64]
+
+    def configuration(self) -> NDArray[np.float64]:
+        """Pinocchio free-flyer configuration ``[x, y, z, qx, qy, qz, qw]``."""
+        # Eigen's conversion through Pinocchio, not scipy's Rotation: this runs at every
+        # forward_dynamics call, and scipy costs ~80 µs for one matrix against ~3 µs.
+        quat = pin.Quaternion(self.rotation_foot_to_world).coeffs()  # [x, y, z, w]
+        return np.concatenate([self.position_foot_in_world, -quat if quat[3] < 0.0 else quat])
+
+
+def rotation_to_quaternion_xyzw(rotations: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Quaternions ``[x, y, z, w]`` (w ≥ 0) of rotation matrices of shape (n, 3, 3)."""
+    from scipy.spatial.transform import Rotation
+
+    quat = Rotation.from_matrix(rotations).as_quat()
+    return np.where(quat[:, 3:4] < 0.0, -quat, quat)
+
+
+def _rot_x(a: NDArray[np.float64]) -> NDArray[np.float64]:
+    c, s = np.cos(a), np.sin(a)
+    o, z = np.ones_like(a), np.zeros_like(a)
+    return np.stack(
+        [np.stack([o, z, z], -1), np.stack([z, c, -s], -1), np.stack([z, s, c], -1)], -2
+    )
+
+
+def _rot_y(a: NDArray[np.float64]) -> NDArray[np.float64]:
+    c, s = np.cos(a), np.sin(a)
+    o, z = np.ones_like(a), np.zeros_like(a)
+    return np.stack(
+        [np.stack([c, z, s], -1), np.stack([z, o, z], -1), np.stack([-s, z, c], -1)], -2
+    )
+
+
+def _rot_z(a: NDArray[np.float64]) -> NDArray[np.float64]:
+    c, s = np.cos(a), np.sin(a)
+    o, z = np.ones_like(a), np.zeros_like(a)
+    return np.stack(
+        [np.stack([c, -s, z], -1), np.stack([s, c, z], -1), np.stack([z, z, o], -1)], -2
+    )
+
+
+def euler_zyx_to_rotation(
+    roll: ArrayLike, pitch: ArrayLike, yaw: ArrayLike
+) -> NDArray[np.float64]:
+    """``Rz(yaw) @ Ry(pitch) @ Rx(roll)`` for arrays of angles [rad], shape (n, 3, 3)."""
+    r, p, y = (np.atleast_1d(np.asarray(a, dtype=float)) for a in (roll, pitch, yaw))
+    return _rot_z(y) @ _rot_y(p) @ _rot_x(r)
+
+
+def euler_zyx_body_rates(
+    angles: NDArray[np.float64], rates: NDArray[np.float64], accelerations: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Body-frame angular velocity and acceleration from z-y-x Euler angles and rates.
+
+    With ``R = Rz(ψ) Ry(θ) Rx(φ)``:
+    ``ω_body = (φ̇ − sθ ψ̇, cφ θ̇ + sφ cθ ψ̇, −sφ θ̇ + cφ cθ ψ̇)`` and ``ω̇_body`` its exact
+    time derivative (which equals ``Rᵀ ω̇_world``).
+
+    Args:
+        angles: ``(roll, pitch, yaw)`` [rad], shape (n, 3).
+        rates: Their first derivatives [rad/s], shape (n, 3).
+        accelerations: Their second derivatives [rad/s²], shape (n, 3).
+
+    Returns:
+        ``(omega_body, omega_dot_body)``, each shape (n, 3).
+    """
+    phi, theta = angles[:, 0], angles[:, 1]
+    dphi, dtheta, dpsi = rates.T
+    ddphi, ddtheta, ddpsi = accelerations.T
+    sf, cf, st, ct = np.sin(phi), np.cos(phi), np.sin(theta), np.cos(theta)
+    omega = np.stack(
+        [
+            dphi - st * dpsi,
+            cf * dtheta + sf * ct * dpsi,
+            -sf * dtheta + cf * ct * dpsi,
+        ],
+        -1,
+    )
+    omega_dot = np.stack(
+        [
+            ddphi - ct * dtheta * dpsi - st * ddpsi,
+            -sf * dphi * dtheta
+            + cf * ddtheta
+            + cf * ct * dphi * dpsi
+            - sf * st * dtheta * dpsi
+            + sf * ct * ddpsi,
+            -cf * dphi * dtheta
+            - sf * ddtheta
+            - sf * ct * dphi * dpsi
+            - cf * st * dtheta * dpsi
+            + cf * ct * ddpsi,
+        ],
+        -1,
+    )
+    return omega, omega_dot
+
+
+@dataclass(frozen=True)
+class DeckMotion:
+    """Motion of the person's foot frame, carried from the ship's motion reference point.
+
+    Attributes:
+        ship_motion: The ship's displacements over time.
+        deck_point_in_ship_m: Foot origin in ship coordinates [m] (x bow, y port, z up).
+        stance_rad: Yaw of the foot frame about the ship's z axis [rad]; 0 faces the bow,
+            π/2 faces port.
+    """
+
+    ship_motion: ShipMotion
+    deck_point_in_ship_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    stance_rad: float = 0.0
+
+    def __post_init__(self) -> None:
+        point = np.asarray(self.deck_point_in_ship_m, dtype=float)
+        if point.shape != (3,) or not np.all(np.isfinite(point)):
+            raise ParameterError(
+                "deck_point_in_ship_m",
+                self.deck_point_in_ship_m,
+                "3 finite coordinates [m]",
+                "DeckMotion",
+            )
+        object.__setattr__(self, "deck_point_in_ship_m", tuple(float(x) for x in point))
+        if not np.isfinite(self.stance_rad):
+            raise ParameterError(
+                "stance_rad", self.stance_rad, "a finite angle [rad]", "DeckMotion"
+            )
+
+    @classmethod
+    def from_stance_deg(
+        cls,
+        ship_motion: ShipMotion,
+        stance_deg: float,
+        deck_point_in_ship_m: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    ) -> DeckMotion:
+        """Build from a stance angle in degrees (0 faces the bow, 90 faces port)."""
+        return cls(ship_motion, deck_point_in_ship_m, float(np.deg2rad(stance_deg)))
+
+    @property
+    def rotation_foot_to_ship(self) -> NDArray[np.float64]:
+        """``Rz(stance)``."""
+        return _rot_z(np.array([self.stance_rad]))[0]
+
+    def sample(self, time_s: ArrayLike) -> DeckTrajectory:
+        """The foot frame's pose, velocity and acceleration at the given times.
+
+        ``p_foot = p_ship + R r``, ``ṗ = ṗ_ship + ω × R r``,
+        ``p̈ = p̈_ship + ω̇ × R r + ω × (ω × R r)`` (world components, ``r`` the deck point
+        in ship coordinates), then expressed in the foot frame.
+        """
+        disp = self.ship_motion.displacements(time_s)
+        angles = disp.position[:, 3:]
+        rot_ship = euler_zyx_to_rotation(angles[:, 0], angles[:, 1], angles[:, 2])
+        omega_b, omega_dot_b = euler_zyx_body_rates(
+            angles, disp.velocity[:, 3:], disp.acceleration[:, 3:]
+        )
+        r = np.asarray(self.deck_point_in_ship_m)
+        # Work in ship-body components: v_b = Rᵀ ṗ_ship + ω_b × r.
+        vel_ship_b = np.einsum("nji,nj->ni", rot_ship, disp.velocity[:, :3])
+        acc_ship_b = np.einsum("nji,nj->ni", rot_ship, disp.acceleration[:, :3])
+        vel_point_b = vel_ship_b + np.cross(omega_b, r)
+        # Classical acceleration of the deck point, in ship-body components.
+        acc_point_b = (
+            acc_ship_b + np.cross(omega_dot_b, r) + np.cross(omega_b, np.cross(omega_b, r))
+        )
+        rot_fs = self.rotation_foot_to_ship
+        rot_foot = rot_ship @ rot_fs
+        position = disp.position[:, :3] + np.einsum("nij,j->ni", rot_ship, r)
+        v_lin = vel_point_b @ rot_fs  # rot_fsᵀ @ v for each row
+        omega_f = omega_b @ rot_fs
+        a_classical_f = acc_point_b @ rot_fs
+        a_lin = a_classical_f - np.cross(omega_f, v_lin)
+        omega_dot_f = omega_dot_b @ rot_fs
+        return DeckTrajectory(
+            time_s=disp.time_s,
+            position_foot_in_world=position,
+            rotation_foot_to_world=rot_foot,
+            velocity_foot_local=np.hstack([v_lin, omega_f]),
+            acceleration_foot_local=np.hstack([a_lin, omega_dot_f]),
+        )
+
+    def state(self, time_s: float) -> DeckState:
+        """The foot frame at one time."""
+        return self.sample(np.array([time_s])).state(0)
+
+    def describe(self) -> dict[str, object]:
+        """A JSON-serialisable description for a trial's metadata."""
+        return {
+            "ship_motion": self.ship_motion.describe(),
+            "deck_point_in_ship_m": list(self.deck_point_in_ship_m),
+            "stance_deg": float(np.rad2deg(self.stance_rad)),
+        }

@@ -1,0 +1,608 @@
+"""Recorded ship motion: a time series of the six displacements, read from a table.
+
+Schema (CSV file or pandas DataFrame), one row per sample:
+
+================  ======  ============================================================
+column            unit    meaning
+================  ======  ============================================================
+``time_s``        s       sample time; strictly increasing, need not start at 0
+``surge_m``       m       position of the motion reference point along x
+``sway_m``        m       ... along y
+``heave_m``       m       ... along z
+``roll_deg`` or   deg or  z-y-x Euler angles of the ship in the world; for each angle
+``roll_rad``      rad     exactly one of the two columns, the suffix declares the unit
+``pitch_deg`` or  deg or
+``pitch_rad``     rad
+``yaw_deg`` or    deg or
+``yaw_rad``       rad
+================  ======  ============================================================
+
+No other column is allowed, and no value may be missing, non-numeric, NaN or inf.
+Column order does not matter. The motion is defined over ``[t0, t_end]``, the first
+and last sample times.
+
+Input conventions (``convention=``):
+
+* ``"z-up"`` — rmp-pin's own (see :mod:`rmp_pin.motion.ship_motion`): x to the bow, y to port,
+  z up; ``R_ship_to_world = Rz(yaw) Ry(pitch) Rx(roll)``.
+* ``"ned"`` — what a ship motion sensor outputs: x forward, y to starboard, z down,
+  with aerospace z-y-x Euler angles. Converted on reading by conjugation with a rotation
+  of π about x, ``C = diag(1, −1, −1)``: ``C Rz(ψ) Ry(θ) Rx(φ) C = Rz(−ψ) Ry(−θ) Rx(φ)``,
+  hence surge → surge, sway → −sway, heave → −heave, roll → roll, pitch → −pitch,
+  yaw → −yaw.
+
+Processing, in this order: degrees to radians; ``ned`` to ``z-up``; yaw unwrapped with
+:func:`numpy.unwrap` (a record that wraps at ±180° is a *representation* of a continuous
+heading, so this changes the representation, not the data; roll and pitch are never
+unwrapped); optional zero-phase low-pass; then one C² cubic spline per degree of freedom
+(:class:`scipy.interpolate.CubicSpline`, not-a-knot ends). Position, velocity and
+acceleration are the spline and its first and second derivatives, so they are exactly
+consistent with each other.
+
+Low-pass filter (``lowpass_hz=``, default :data:`DEFAULT_LOWPASS_HZ` = 1.0 Hz): a
+Butterworth filter of order :data:`LOWPASS_ORDER` = 4 applied forward and backward
+(:func:`scipy.signal.sosfiltfilt`), so without phase lag. Ship rigid-body motions have
+periods of 3–25 s (0.04–0.33 Hz); at 0.33 Hz the forward-backward gain is
+``1 / (1 + (0.33 / 1.0)^8) ≈ 1 − 1.5e-4``, so the motion passes unchanged, while sensor
+noise and hull vibration above 1 Hz — which the second derivative would amplify by
+``(2π f)²`` — are removed. ``lowpass_hz=None`` disables the filter. The cut-off must lie
+below the record's Nyquist frequency. The filter needs uniform sampling: if the sample
+intervals differ from their mean by more than 0.1 %, the record is first interpolated
+(C² spline) onto a uniform grid at the median interval, filtered there, and the spline
+is built on that grid (``describe()["filter_grid"]`` says which). To avoid the start-up
+transient of the filter, each end is extended by the record's point reflection
+corrected for curvature, ``x(t0 − τ) = 2 x(t0) − x(t0 + τ) + a0 τ²`` with ``a0`` from a
+cubic least-squares fit over the first ``1 / lowpass_hz`` seconds (exact for a cubic);
+the first and last ~``1 / lowpass_hz`` seconds are still less accurate (for the built-in
+regular waves sampled at 20 Hz, the acceleration error is ≈ 9 % of its amplitude at the
+end samples, ≈ 1 % half a second in and < 0.05 % two seconds in; scipy's plain odd
+extension gives ≈ 100 %, 14 % and 0.3 %).
+
+Errors: bad input raises :class:`~rmp_pin.exceptions.InputDataError` naming the source
+(file path or ``source=``), the column and the row. ``row`` is the zero-based data row
+(the header not counted, the DataFrame's positional row); for a CSV file the message
+also gives the line number an editor shows (header = line 1, so row ``r`` is line
+``r + 2``; blank lines are rows, never skipped). Nothing is ever silently fixed: missing
+or unknown columns, both ``<angle>_deg`` and ``<angle>_rad``, non-numeric values, NaN or
+inf, non-increasing or duplicate times, a gap between samples over ``max_gap_s``
+(default :data:`DEFAULT_MAX_GAP_S` = 1.0 s), fewer than 4 samples, and radian columns
+whose size says degrees (roll or pitch beyond :data:`MAX_ROLL_PITCH_RAD` = 1.0 rad ≈ 57°,
+which no ship survives; a yaw step over 3π between samples, which is neither a ±180° wrap
+nor a ship's turn) are all errors. The input DataFrame is never modified.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from numpy.typing import ArrayLike, NDArray
+from scipy.interpolate import CubicSpline
+
+from rmp_pin.atomic import atomic_path
+from rmp_pin.exceptions import InputDataError, ParameterError
+from rmp_pin.motion.ship_motion import (
+    ANGULAR_DOFS,
+    LINEAR_DOFS,
+    ShipDisplacements,
+    ShipMotion,
+    _as_times,
+)
+
+DEFAULT_LOWPASS_HZ: float = 1.0
+"""Default low-pass cut-off [Hz]: 3× above the fastest ship motion (period 3 s)."""
+
+LOWPASS_ORDER: int = 4
+"""Order of the Butterworth low-pass (applied twice: forward and backward)."""
+
+DEFAULT_MAX_GAP_S: float = 1.0
+"""Default largest allowed interval between consecutive samples [s]."""
+
+MAX_ROLL_PITCH_RAD: float = 1.0
+"""Largest plausible roll or pitch [rad] (≈ 57°); beyond it a radian column holds degrees."""
+
+CONVENTIONS: tuple[str, ...] = ("z-up", "ned")
+"""Accepted input conventions (see the module docstring)."""
+
+MIN_SAMPLES: int = 4
+"""Fewest samples a record may have (a not-a-knot cubic spline needs 4)."""
+
+TIME_COLUMN = "time_s"
+LINEAR_COLUMNS: tuple[str, ...] = tuple(f"{name}_m" for name in LINEAR_DOFS)
+ANGLE_UNITS: tuple[str, ...] = ("deg", "rad")
+
+_NED_TO_Z_UP_SIGN = np.array([1.0, -1.0, -1.0, 1.0, -1.0, -1.0])
+_UNIFORM_TOLERANCE = 1e-3  # relative deviation of the sample interval still "uniform"
+_PAD_FILTER_PERIODS = 8.0  # edge extension for the filter [1 / lowpass_hz]: start-up decays
+_MAX_YAW_STEP_RAD = 3.0 * np.pi  # a ±π wrap steps by < 2π; degrees wrap by ~360
+_OWNER = "RecordedShipMotion"
+
+
+def _show(value: object) -> str:
+    """``repr`` of a cell as its user wrote it (``3.45``, not ``np.float64(3.45)``)."""
+    return repr(value.item() if isinstance(value, np.generic) else value)
+
+
+def _allowed_columns_text() -> str:
+    angles = ", ".join(f"{name}_deg or {name}_rad" for name in ANGULAR_DOFS)
+    return f"{TIME_COLUMN}, {', '.join(LINEAR_COLUMNS)}, {angles}"
+
+
+@dataclass(frozen=True)
+class _Where:
+    """Turns a data row into a message an editor or a DataFrame user can find."""
+
+    source: str
+    is_file: bool
+    index: pd.Index
+
+    def error(
+        self, reason: str, row: int | None = None, column: str | None = None
+    ) -> InputDataError:
+        if row is not None:
+            if self.is_file:
+                reason += f" (line {row + 2} of the file, header = line 1)"
+            elif not self.index.equals(pd.RangeIndex(len(self.index))):
+                reason += f" (DataFrame index label {_show(self.index[row])})"
+        return InputDataError(self.source, reason, row=row, column=column)
+
+
+def _angle_columns(columns: list[Any], where: _Where) -> dict[str, str]:
+    """Check the header; return the column holding each angle, by angle name."""
+    seen: set[Any] = set()
+    for name in columns:
+        if name in seen:
+            raise where.error(f"column {name!r} appears more than once", column=str(name))
+        seen.add(name)
+    chosen: dict[str, str] = {}
+    for angle in ANGULAR_DOFS:
+        present = [f"{angle}_{unit}" for unit in ANGLE_UNITS if f"{angle}_{unit}" in seen]
+        if len(present) == 2:
+            raise where.error(
+                f"both {present[0]!r} and {present[1]!r} are given: keep exactly "
+                f"one, its suffix declares the unit",
+                column=present[1],
+            )
+        if present:
+            chosen[angle] = present[0]
+    allowed = {
+        TIME_COLUMN,
+        *LINEAR_COLUMNS,
+        *(f"{a}_{u}" for a in ANGULAR_DOFS for u in ANGLE_UNITS),
+    }
+    unknown = [name for name in columns if name not in allowed]
+    if unknown:
+        hint = ""
+        for name in unknown:
+            match = re.fullmatch(r"(.+)\.\d+", str(name))
+            if match and match.group(1) in allowed:
+                hint = (
+                    f" ({name!r} is how pandas names a repeated {match.group(1)!r}: the "
+                    f"header repeats a column)"
+                )
+                break
+        raise where.error(
+            f"unknown column(s) {', '.join(repr(n) for n in unknown)}{hint}; "
+            f"allowed columns: {_allowed_columns_text()}",
+            column=str(unknown[0]),
+        )
+    missing = [name for name in (TIME_COLUMN, *LINEAR_COLUMNS) if name not in seen]
+    missing += [f"{a}_deg or {a}_rad" for a in ANGULAR_DOFS if a not in chosen]
+    if missing:
+        raise where.error(
+            f"missing required column(s) {', '.join(missing)}; the schema is "
+            f"{_allowed_columns_text()}",
+            column=missing[0],
+        )
+    return chosen
+
+
+def _numeric_column(values: pd.Series, column: str, where: _Where) -> NDArray[np.float64]:
+    """The column as finite floats, or an error naming the first bad cell."""
+    if pd.api.types.is_bool_dtype(values.dtype):
+        raise where.error(f"holds booleans ({values.dtype}), not numbers", column=column)
+    raw = values.to_numpy()
+    try:
+        parsed = np.asarray(raw, dtype=float)
+    except (TypeError, ValueError):
+        for row, value in enumerate(raw):
+            try:
+                float(value)
+            except (TypeError, ValueError):
+                what = "empty cell" if str(value).strip() == "" else "not a number"
+                raise where.error(f"{what}: {_show(value)}", row=row, column=column) from None
+        raise  # pragma: no cover - numpy and float() disagree
+    bad = np.flatnonzero(~np.isfinite(parsed))
+    if bad.size:
+        row = int(bad[0])
+        raise where.error(
+            f"value {_show(raw[row])} is not finite (NaN, inf or missing)", row=row, column=column
+        )
+    return parsed
+
+
+def _check_times(time_s: NDArray[np.float64], max_gap_s: float, where: _Where) -> None:
+    step = np.diff(time_s)
+    bad = np.flatnonzero(step <= 0.0)
+    if bad.size:
+        row = int(bad[0]) + 1
+        prev = f"row {row - 1}'s {_show(time_s[row - 1])} s"
+        if step[row - 1] == 0.0:
+            reason = f"duplicate time {_show(time_s[row])} s, same as {prev}"
+        else:
+            reason = f"time {_show(time_s[row])} s is before {prev}: times must strictly increase"
+        raise where.error(reason, row=row, column=TIME_COLUMN)
+    gaps = np.flatnonzero(step > max_gap_s)
+    if gaps.size:
+        row = int(gaps[0]) + 1
+        raise where.error(
+            f"gap of {step[row - 1]:.6g} s since the previous sample (t = "
+            f"{_show(time_s[row - 1])} s) exceeds max_gap_s = {max_gap_s:g} s; split the record "
+            f"there or pass a larger max_gap_s",
+            row=row,
+            column=TIME_COLUMN,
+        )
+
+
+def _check_radians(angle: str, column: str, values: NDArray[np.float64], where: _Where) -> None:
+    """Refuse a radian column whose size says degrees."""
+    rename = f"looks like degrees: rename the column to {angle}_deg"
+    if angle == "yaw":
+        jumps = np.flatnonzero(np.abs(np.diff(values)) > _MAX_YAW_STEP_RAD)
+        if jumps.size:
+            row = int(jumps[0]) + 1
+            raise where.error(
+                f"yaw steps by {values[row] - values[row - 1]:.6g} rad since the previous "
+                f"sample, neither a ±π wrap nor a ship's turn: {rename}",
+                row=row,
+                column=column,
+            )
+        return
+    beyond = np.flatnonzero(np.abs(values) > MAX_ROLL_PITCH_RAD)
+    if beyond.size:
+        row = int(beyond[0])
+        raise where.error(
+            f"{angle} {_show(values[row])} rad is beyond ±{MAX_ROLL_PITCH_RAD:g} rad "
+            f"(≈ {np.rad2deg(MAX_ROLL_PITCH_RAD):.0f}°), which no ship survives: {rename}",
+            row=row,
+            column=column,
+        )
+
+
+def _check_options(convention: str, lowpass_hz: float | None, max_gap_s: float) -> None:
+    if convention not in CONVENTIONS:
+        raise ParameterError("convention", convention, " or ".join(map(repr, CONVENTIONS)), _OWNER)
+    if lowpass_hz is not None and not (math.isfinite(lowpass_hz) and lowpass_hz > 0.0):
+        raise ParameterError(
+            "lowpass_hz", lowpass_hz, "a cut-off > 0 Hz, or None to disable", _OWNER
+        )
+    if not (math.isfinite(max_gap_s) and max_gap_s > 0.0):
+        raise ParameterError("max_gap_s", max_gap_s, "a finite interval > 0 s", _OWNER)
+
+
+def _extend_for_filter(
+    time_s: NDArray[np.float64], x: NDArray[np.float64], pad: int, fit: int
+) -> NDArray[np.float64]:
+    """Extend ``x`` (n, k) by ``pad`` samples at each end, exact for a cubic.
+
+    ``x(t0 − τ) = 2 x(t0) − x(t0 + τ) + a0 τ²``, ``a0`` from a cubic fit to ``fit`` samples.
+    """
+
+    def left(t: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.float64]:
+        tau = np.abs(t - t[0])
+        a0 = 2.0 * np.polyfit(tau[:fit], y[:fit], 3)[1]
+        ext = 2.0 * y[0] - y[1 : pad + 1] + a0 * tau[1 : pad + 1, None] ** 2
+        return ext[::-1]
+
+    return np.concatenate([left(time_s, x), x, left(time_s[::-1], x[::-1])[::-1]])
+
+
+def _lowpass(
+    time_s: NDArray[np.float64], x: NDArray[np.float64], cutoff_hz: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64], str]:
+    """Zero-phase Butterworth low-pass of each column; returns (grid, filtered, grid kind)."""
+    from scipy.signal import butter, sosfiltfilt
+
+    step = np.diff(time_s)
+    mean_step = (time_s[-1] - time_s[0]) / (len(time_s) - 1)
+    grid = "samples"
+    if np.max(np.abs(step - mean_step)) > _UNIFORM_TOLERANCE * mean_step:
+        n_grid = round((time_s[-1] - time_s[0]) / float(np.median(step))) + 1
+        uniform = np.linspace(time_s[0], time_s[-1], max(n_grid, MIN_SAMPLES))
+        x = CubicSpline(time_s, x, axis=0)(uniform)
+        time_s = uniform
+        mean_step = (time_s[-1] - time_s[0]) / (len(time_s) - 1)
+        grid = f"uniform resample, dt = {mean_step:.6g} s"
+    fs = 1.0 / mean_step
+    if cutoff_hz >= 0.5 * fs:
+        raise ParameterError(
+            "lowpass_hz",
+            cutoff_hz,
+            f"a cut-off below the record's Nyquist frequency {0.5 * fs:.6g} "
+            f"Hz, or None to disable the filter",
+            _OWNER,
+        )
+    sos = butter(LOWPASS_ORDER, cutoff_hz, fs=fs, output="sos")
+    n = len(time_s)
+    pad = min(n - 1, math.ceil(_PAD_FILTER_PERIODS * fs / cutoff_hz))
+    fit = min(n, max(MIN_SAMPLES, math.ceil(fs / cutoff_hz) + 1))
+    filtered = sosfiltfilt(sos, _extend_for_filter(time_s, x, pad, fit), axis=0, padtype=None)
+    return time_s, filtered[pad : pad + n], grid
+
+
+@dataclass(frozen=True, eq=False)
+class RecordedShipMotion(ShipMotion):
+    """Ship motion interpolated from a recorded time series by C² cubic splines.
+
+    Build it with :meth:`from_dataframe` or :meth:`from_csv`, which check the table and
+    convert it (see the module docstring for the schema, conventions and processing).
+
+    Attributes:
+        time_s: Spline knots [s], shape (m,), strictly increasing: the sample times, or
+            the uniform grid the record was resampled on for filtering.
+        position: Displacements at the knots, shape (m, 6), ``DOF_NAMES`` order, z-up
+            convention [m, m, m, rad, rad, rad], after unwrapping yaw and filtering.
+        source: Where the record came from (file path or a description).
+        convention: Convention of the input table, ``"z-up"`` or ``"ned"``.
+        lowpass_hz: Cut-off of the low-pass applied [Hz], ``None`` if none.
+        max_gap_s: Largest sample interval the input was allowed [s].
+        n_samples: Number of rows in the input table.
+        angle_units: Unit declared for roll, pitch and yaw in the input (``"deg"``/``"rad"``).
+        filter_grid: ``"samples"``, a description of the uniform resample grid, or
+            ``"none"`` when not filtered.
+    """
+
+    time_s: NDArray[np.float64]
+    position: NDArray[np.float64]
+    source: str = "<arrays>"
+    convention: str = "z-up"
+    lowpass_hz: float | None = None
+    max_gap_s: float = DEFAULT_MAX_GAP_S
+    n_samples: int = 0
+    angle_units: tuple[str, str, str] = ("rad", "rad", "rad")
+    filter_grid: str = "none"
+    _spline: CubicSpline = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        time_s = np.array(self.time_s, dtype=float)
+        position = np.array(self.position, dtype=float)
+        if time_s.ndim != 1 or time_s.shape[0] < MIN_SAMPLES:
+            raise ParameterError(
+                "time_s", time_s.shape, f"shape (m,) with m >= {MIN_SAMPLES}", _OWNER
+            )
+        if position.shape != (time_s.shape[0], 6):
+            raise ParameterError(
+                "position", position.shape, f"shape ({time_s.shape[0]}, 6)", _OWNER
+            )
+        if not (
+            np.all(np.isfinite(time_s))
+            and np.all(np.isfinite(position))
+            and np.all(np.diff(time_s) > 0.0)
+        ):
+            raise ParameterError(
+                "time_s",
+                "non-finite or non-increasing values",
+                "finite, strictly increasing times and finite positions",
+                _OWNER,
+            )
+        time_s.flags.writeable = False
+        position.flags.writeable = False
+        object.__setattr__(self, "time_s", time_s)
+        object.__setattr__(self, "position", position)
+        if self.n_samples == 0:
+            object.__setattr__(self, "n_samples", int(time_s.shape[0]))
+        object.__setattr__(self, "_spline", CubicSpline(time_s, position, axis=0))
+
+    @classmethod
+    def from_dataframe(
+        cls,
+        df: pd.DataFrame,
+        *,
+        convention: str = "z-up",
+        lowpass_hz: float | None = DEFAULT_LOWPASS_HZ,
+        max_gap_s: float = DEFAULT_MAX_GAP_S,
+        source: str = "<DataFrame>",
+    ) -> RecordedShipMotion:
+        """Read a record from a DataFrame in the module's schema (not modified).
+
+        Args:
+            df: One row per sample; columns as in the module docstring.
+            convention: ``"z-up"`` (rmp-pin's) or ``"ned"`` (motion sensor's).
+            lowpass_hz: Zero-phase low-pass cut-off [Hz], ``None`` to disable.
+            max_gap_s: Largest allowed interval between consecutive samples [s].
+            source: Name used in error messages and :meth:`describe`.
+
+        Raises:
+            InputDataError: The table breaks the schema (names source, row and column).
+            ParameterError: An option is out of range.
+        """
+        return cls._from_table(
+            df, _Where(source, False, df.index), convention, lowpass_hz, max_gap_s
+        )
+
+    @classmethod
+    def from_csv(
+        cls,
+        path: str | os.PathLike[str],
+        *,
+        convention: str = "z-up",
+        lowpass_hz: float | None = DEFAULT_LOWPASS_HZ,
+        max_gap_s: float = DEFAULT_MAX_GAP_S,
+    ) -> RecordedShipMotion:
+        """Read a record from a CSV file with a header row, in the module's schema.
+
+        Args:
+            path: The CSV file; it is the ``source`` in messages and :meth:`describe`.
+            convention: ``"z-up"`` (rmp-pin's) or ``"ned"`` (motion sensor's).
+            lowpass_hz: Zero-phase low-pass cut-off [Hz], ``None`` to disable.
+            max_gap_s: Largest allowed interval between consecutive samples [s].
+
+        Raises:
+            InputDataError: The file breaks the schema (names file, row and column; the
+                message also gives the line number, header = line 1).
+            ParameterError: An option is out of range.
+        """
+        source = str(path)
+        try:
+            # Strings, no NA guessing, blank lines kept: every cell is checked as written
+            # and data row r stays on file line r + 2.
+            df = pd.read_csv(
+                path, dtype=str, keep_default_na=False, na_filter=False, skip_blank_lines=False
+            )
+        except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+            raise InputDataError(source, f"not a readable CSV table: {exc}") from exc
+        return cls._from_table(
+            df, _Where(source, True, df.index), convention, lowpass_hz, max_gap_s
+        )
+
+    @classmethod
+    def _from_table(
+        cls,
+        df: pd.DataFrame,
+        where: _Where,
+        convention: str,
+        lowpass_hz: float | None,
+        max_gap_s: float,
+    ) -> RecordedShipMotion:
+        _check_options(convention, lowpass_hz, max_gap_s)
+        angle_columns = _angle_columns(list(df.columns), where)
+        if len(df) < MIN_SAMPLES:
+            raise where.error(f"{len(df)} sample(s): a record needs at least {MIN_SAMPLES}")
+        time_s = _numeric_column(df[TIME_COLUMN], TIME_COLUMN, where)
+        columns = [*LINEAR_COLUMNS, *(angle_columns[a] for a in ANGULAR_DOFS)]
+        position = np.column_stack([_numeric_column(df[c], c, where) for c in columns])
+        _check_times(time_s, max_gap_s, where)
+        units: list[str] = []
+        for i, angle in enumerate(ANGULAR_DOFS, start=3):
+            column = angle_columns[angle]
+            unit = column.rsplit("_", 1)[1]
+            units.append(unit)
+            if unit == "rad":
+                _check_radians(angle, column, position[:, i], where)
+            else:
+                position[:, i] = np.deg2rad(position[:, i])
+        if convention == "ned":
+            position *= _NED_TO_Z_UP_SIGN
+        position[:, 5] = np.unwrap(position[:, 5])
+        knots, grid = time_s, "none"
+        if lowpass_hz is not None:
+            knots, position, grid = _lowpass(time_s, position, lowpass_hz)
+        return cls(
+            knots,
+            position,
+            source=where.source,
+            convention=convention,
+            lowpass_hz=lowpass_hz,
+            max_gap_s=max_gap_s,
+            n_samples=len(df),
+            angle_units=(units[0], units[1], units[2]),
+            filter_grid=grid,
+        )
+
+    @property
+    def start_s(self) -> float:
+        """First sample time ``t0`` [s]."""
+        return float(self.time_s[0])
+
+    @property
+    def end_s(self) -> float:
+        """Last sample time ``t_end`` [s]."""
+        return float(self.time_s[-1])
+
+    @property
+    def duration_s(self) -> float:
+        """``t_end − t0`` [s]."""
+        return self.end_s - self.start_s
+
+    def displacements(self, time_s: ArrayLike) -> ShipDisplacements:
+        """Spline value and its first two derivatives at times within ``[t0, t_end]``.
+
+        Times up to ``1e-9 · max(1 s, duration)`` outside the record (rounding in a caller's
+        time grid) are evaluated at the nearest end.
+
+        Args:
+            time_s: Times [s], scalar or shape (n,).
+
+        Raises:
+            ParameterError: A time is outside the record or not finite.
+        """
+        t = _as_times(time_s)
+        tol = 1e-9 * max(1.0, self.duration_s)
+        outside = ~((t >= self.start_s - tol) & (t <= self.end_s + tol))
+        if np.any(outside):
+            raise ParameterError(
+                "time_s",
+                float(t[np.flatnonzero(outside)[0]]),
+                f"times within the record [{self.start_s!r}, {self.end_s!r}] s of {self.source}",
+                _OWNER,
+            )
+        t = np.clip(t, self.start_s, self.end_s)
+        return ShipDisplacements(t, self._spline(t), self._spline(t, 1), self._spline(t, 2))
+
+    def describe(self) -> dict[str, object]:
+        """Source, convention, units, filter, number of samples and time span."""
+        return {
+            "type": type(self).__name__,
+            "source": self.source,
+            "convention": self.convention,
+            "angle_units": dict(zip(ANGULAR_DOFS, self.angle_units, strict=True)),
+            "lowpass_hz": self.lowpass_hz,
+            "lowpass_order": LOWPASS_ORDER if self.lowpass_hz is not None else None,
+            "filter_grid": self.filter_grid,
+            "max_gap_s": self.max_gap_s,
+            "n_samples": self.n_samples,
+            "start_s": self.start_s,
+            "end_s": self.end_s,
+            "duration_s": self.duration_s,
+        }
+
+
+def write_ship_motion_csv(
+    path: str | os.PathLike[str],
+    time_s: ArrayLike,
+    position: ArrayLike,
+    *,
+    angle_unit: str = "deg",
+) -> None:
+    """Write displacements as a CSV file in the module's schema, z-up convention.
+
+    Written atomically: on any failure an existing file at ``path`` is left as it was.
+    Values are written with full precision (shortest round-trip representation).
+
+    Args:
+        path: The CSV file to write.
+        time_s: Sample times [s], shape (n,), finite and strictly increasing.
+        position: Displacements, shape (n, 6), ``DOF_NAMES`` order, angles in radians
+            [m, m, m, rad, rad, rad].
+        angle_unit: Unit of the angle columns in the file, ``"deg"`` or ``"rad"``.
+
+    Raises:
+        ParameterError: Bad shapes, non-finite values, non-increasing times or unit.
+    """
+    owner = "write_ship_motion_csv"
+    if angle_unit not in ANGLE_UNITS:
+        raise ParameterError("angle_unit", angle_unit, "'deg' or 'rad'", owner)
+    t = np.asarray(time_s, dtype=float)
+    x = np.array(position, dtype=float)
+    if t.ndim != 1:
+        raise ParameterError("time_s", t.shape, "shape (n,)", owner)
+    if x.shape != (t.shape[0], 6):
+        raise ParameterError("position", x.shape, f"shape ({t.shape[0]}, 6)", owner)
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(x)) and np.all(np.diff(t) > 0.0)):
+        raise ParameterError(
+            "time_s",
+            "non-finite or non-increasing values",
+            "finite, strictly increasing times and finite positions",
+            owner,
+        )
+    if angle_unit == "deg":
+        x[:, 3:] = np.rad2deg(x[:, 3:])
+    columns = [*LINEAR_COLUMNS, *(f"{a}_{angle_unit}" for a in ANGULAR_DOFS)]
+    table = pd.DataFrame({TIME_COLUMN: t, **dict(zip(columns, x.T, strict=True))})
+    with atomic_path(path) as tmp:
+        table.to_csv(tmp, index=False)

@@ -1,0 +1,312 @@
+"""Ship motion synthesised from a sea state: wave spectrum × ship response, as sums of sinusoids.
+
+Synthesis (random-phase linear superposition; e.g. Faltinsen 1990, *Sea loads on ships and
+offshore structures*, ch. 2; DNV-RP-C205 section 3.5):
+
+1. The wave-frequency band ``[ω_lo, ω_hi]`` is cut into ``N`` equal bins of width ``Δω``;
+   component ``i`` sits at a uniformly random point ``ω_i`` of bin ``i`` (the random
+   offsets stop the record from repeating after ``2π/Δω``).
+2. Its amplitude conserves the spectral energy of its bin: ``a_i = √(2 S(ω_i) Δω)``
+   [m]; its phase ``ε_i`` is uniform on ``[0, 2π)``.
+3. Short-crested seas give each component one direction ``β_i = β + θ_i`` (the
+   single-summation method, which avoids the phase locking of several directions per
+   frequency), with ``θ_i`` from the ``cos-2s`` spreading by a randomised van der Corput
+   sequence so that neighbouring frequencies cover the spreading evenly
+   (:meth:`~rmp_pin.seakeeping.wave_spectrum.Cos2sSpreading.sample`); long-crested seas use ``β``.
+   With one direction per component the response variances are a (quasi-)Monte Carlo
+   estimate of the direction integral: for the preset ship in the preset sea
+   (:mod:`rmp_pin.presets`) the roll variance is within about 11 % (rms over seeds) of
+   ``∫∫ |H|² S D dθ dω`` with ``N = 200`` and 5 % with ``N = 400``, the other
+   displacements within 1–2.5 % (independent random directions: 15–25 %).
+4. Each displacement ``j`` of the ship reference point is
+   ``x_j(t) = Re Σ_i a_i H_j(ω_i, β_i, U) exp(i(ω_e,i t + ε_i))`` with the complex RAOs of
+   :class:`~rmp_pin.seakeeping.ship_response.ShipResponse` and the encounter frequency
+   ``ω_e = ω − ω² U cos β / g``. Velocity and acceleration are the exact derivatives,
+   factors ``iω_e`` and ``−ω_e²`` — no numerical differencing.
+
+Draws from ``numpy.random.default_rng(seed)``, in this order: the ``N`` frequency offsets,
+the ``N`` phases, then (short-crested only) the one shift of the direction sequence; the
+same seed and parameters give the same sea.
+
+Encounter frequency: the record is in the ship's time, so each component oscillates at
+``ω_e``. The energy per component is that of the wave bin, ``a_i²/2 = S(ω_i) Δω``; the
+response spectrum in encounter frequency is therefore
+``S_e(ω_e) = |H(ω)|² S(ω) / |dω_e/dω|`` with ``dω_e/dω = 1 − 2ωU cos β / g``, and its
+``m0`` equals ``∫ |H|² S dω``. In following seas (``cos β > 0``) ``ω_e`` is zero at
+``ω = g/(U cos β)`` and negative beyond; such components are *folded* to ``|ω_e|`` with
+their complex amplitude conjugated (phase sign flipped), which leaves the real signal
+unchanged because ``Re[Z e^{iωt}] = Re[conj(Z) e^{−iωt}]``. Several wave frequencies
+can then map to one encounter frequency (no one-to-one ``S_e``), but the time series is
+exact. A component with ``ω_e = 0`` is a constant offset.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from rmp_pin.exceptions import ParameterError
+from rmp_pin.motion.ship_motion import ShipDisplacements, ShipMotion, _as_times
+from rmp_pin.seakeeping.hull_parameters import HullParameters
+from rmp_pin.seakeeping.sea_state import SeaState
+from rmp_pin.seakeeping.ship_response import ShipResponse, encounter_frequency
+
+FREQUENCY_RANGE_PEAK_MULTIPLES: tuple[float, float] = (0.4, 5.0)
+"""Default frequency band as multiples of ``ω_p``; it holds all but ~0.3 % of a JONSWAP ``m0``."""
+
+_CHUNK_ELEMENTS = 2**21  # times × components per matrix block (~16 MB per float64 block)
+_UNIFORM_BLOCK = 256  # times per block on a uniform grid
+
+
+@dataclass(frozen=True)
+class WaveComponents:
+    """The regular waves a :class:`SeaStateShipMotion` is made of (``N`` of each).
+
+    Attributes:
+        wave_frequency_rad_s: ``ω_i`` [rad/s].
+        direction_rad: ``β_i``, direction of propagation in the ship frame [rad].
+        amplitude_m: ``a_i = √(2 S(ω_i) Δω)`` [m].
+        phase_rad: ``ε_i`` [rad], the elevation's phase at the reference point at t = 0.
+        encounter_frequency_rad_s: Signed ``ω_e,i`` [rad/s] (before folding).
+        bin_width_rad_s: ``Δω`` [rad/s].
+    """
+
+    wave_frequency_rad_s: NDArray[np.float64]
+    direction_rad: NDArray[np.float64]
+    amplitude_m: NDArray[np.float64]
+    phase_rad: NDArray[np.float64]
+    encounter_frequency_rad_s: NDArray[np.float64]
+    bin_width_rad_s: float
+
+
+def sum_of_sinusoids(
+    time_s: NDArray[np.float64],
+    omega_rad_s: NDArray[np.float64],
+    coefficients: NDArray[np.complex128],
+) -> NDArray[np.float64]:
+    """``Re Σ_i c_ij exp(i ω_i t)`` at ``n`` times, as matrix products in blocks of times.
+
+    On a uniform time grid (the simulator's case) the phasors of a block of
+    :data:`_UNIFORM_BLOCK` times are ``exp(i ω t_s) · exp(i ω k Δt)``: one exact exponential
+    per block start times a table shared by every block, a complex product instead of a
+    cosine and a sine per entry (about 5× faster, equal to ~1e-13 relative).
+
+    Args:
+        time_s: Times [s], shape (n,).
+        omega_rad_s: Frequencies [rad/s], shape (m,).
+        coefficients: Complex amplitudes, shape (m, p).
+
+    Returns:
+        Shape (n, p).
+    """
+    n = time_s.shape[0]
+    out = np.empty((n, coefficients.shape[1]))
+    if n > 2 * _UNIFORM_BLOCK:
+        step = (time_s[-1] - time_s[0]) / (n - 1)
+        tolerance = 1e-12 * max(1.0, abs(float(time_s[-1])), abs(float(time_s[0])))
+        if step > 0.0 and np.all(np.abs(np.diff(time_s) - step) <= tolerance):
+            c_re, c_im = coefficients.real, coefficients.imag
+            table = np.exp(1j * np.outer(np.arange(_UNIFORM_BLOCK) * step, omega_rad_s))
+            t_re, t_im = table.real, table.imag
+            for start in range(0, n, _UNIFORM_BLOCK):
+                count = min(_UNIFORM_BLOCK, n - start)
+                base = np.exp(1j * omega_rad_s * time_s[start])
+                b_re, b_im = base.real, base.imag
+                e_re = t_re[:count] * b_re - t_im[:count] * b_im
+                e_im = t_re[:count] * b_im + t_im[:count] * b_re
+                out[start : start + count] = e_re @ c_re - e_im @ c_im
+            return out
+    m = omega_rad_s.shape[0]
+    stacked = np.vstack([coefficients.real, -coefficients.imag])  # (2m, p)
+    step_n = max(1, _CHUNK_ELEMENTS // max(m, 1))
+    for start in range(0, n, step_n):
+        phase = np.outer(time_s[start : start + step_n], omega_rad_s)
+        out[start : start + step_n] = np.hstack([np.cos(phase), np.sin(phase)]) @ stacked
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class SeaStateShipMotion(ShipMotion):
+    """Six-DOF motion of a ship's reference point in an irregular sea (see the module docstring).
+
+    The reference point is midships, on the centreline, at the calm waterline; the deck
+    point of :class:`~rmp_pin.motion.deck_motion.DeckMotion` is measured from it.
+
+    Attributes:
+        sea_state: Spectrum and spreading.
+        hull: Hull dimensions and roll properties.
+        wave_heading_rad: Mean direction of wave propagation in the ship frame ``β`` [rad]:
+            π head sea, π/2 beam sea from starboard, 0 following sea.
+        speed_m_s: Ship speed through the water ``U`` [m/s], ≥ 0.
+        seed: Seed of the random phases, frequency offsets and directions (≥ 0).
+        n_frequencies: Number of wave components ``N`` (≥ 2).
+        frequency_range_rad_s: ``(ω_lo, ω_hi)`` [rad/s]; ``None`` means
+            ``(0.4, 5.0) × ω_p`` (stored resolved).
+        duration_s: Length of time the motion is used for [s] (> 0, may be ``inf``); the
+            sinusoids are defined at all times.
+    """
+
+    sea_state: SeaState
+    hull: HullParameters
+    wave_heading_rad: float = math.pi
+    speed_m_s: float = 0.0
+    seed: int = 0
+    n_frequencies: int = 200
+    frequency_range_rad_s: tuple[float, float] | None = None
+    duration_s: float = math.inf  # a field in place of ShipMotion's property
+    _components: WaveComponents = field(init=False, repr=False)
+    _encounter_folded: NDArray[np.float64] = field(init=False, repr=False)
+    _coefficients: NDArray[np.complex128] = field(init=False, repr=False)
+    _elevation_coefficients: NDArray[np.complex128] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        owner = type(self).__name__
+        if not np.isfinite(self.wave_heading_rad):
+            raise ParameterError(
+                "wave_heading_rad",
+                self.wave_heading_rad,
+                "a finite angle [rad] (π = head sea)",
+                owner,
+            )
+        if not (np.isfinite(self.speed_m_s) and self.speed_m_s >= 0.0):
+            raise ParameterError("speed_m_s", self.speed_m_s, "a finite speed ≥ 0 [m/s]", owner)
+        if (
+            isinstance(self.seed, bool)
+            or not isinstance(self.seed, (int, np.integer))
+            or self.seed < 0
+        ):
+            raise ParameterError("seed", self.seed, "an integer ≥ 0", owner)
+        if (
+            isinstance(self.n_frequencies, bool)
+            or not isinstance(self.n_frequencies, (int, np.integer))
+            or self.n_frequencies < 2
+        ):
+            raise ParameterError("n_frequencies", self.n_frequencies, "an integer ≥ 2", owner)
+        if not (self.duration_s > 0.0 and not math.isnan(self.duration_s)):
+            raise ParameterError("duration_s", self.duration_s, "a duration > 0 [s] or inf", owner)
+        omega_p = self.sea_state.spectrum.peak_frequency_rad_s
+        band = self.frequency_range_rad_s
+        if band is None:
+            band = (
+                FREQUENCY_RANGE_PEAK_MULTIPLES[0] * omega_p,
+                FREQUENCY_RANGE_PEAK_MULTIPLES[1] * omega_p,
+            )
+        band_array = np.asarray(band, dtype=float)
+        if (
+            band_array.shape != (2,)
+            or not np.all(np.isfinite(band_array))
+            or not 0.0 < band_array[0] < band_array[1]
+        ):
+            raise ParameterError(
+                "frequency_range_rad_s", band, "(low, high) with 0 < low < high [rad/s]", owner
+            )
+        object.__setattr__(
+            self, "frequency_range_rad_s", (float(band_array[0]), float(band_array[1]))
+        )
+        object.__setattr__(self, "wave_heading_rad", float(self.wave_heading_rad))
+        object.__setattr__(self, "speed_m_s", float(self.speed_m_s))
+        object.__setattr__(self, "seed", int(self.seed))
+        object.__setattr__(self, "n_frequencies", int(self.n_frequencies))
+        object.__setattr__(self, "duration_s", float(self.duration_s))
+        self._synthesise_components()
+
+    def _synthesise_components(self) -> None:
+        n = self.n_frequencies
+        low, high = self.frequency_range_rad_s or (0.0, 0.0)
+        rng = np.random.default_rng(self.seed)
+        width = (high - low) / n
+        omega = low + width * (np.arange(n) + rng.uniform(size=n))
+        phase = rng.uniform(0.0, 2.0 * np.pi, size=n)
+        spreading = self.sea_state.spreading
+        direction = np.full(n, self.wave_heading_rad)
+        if spreading is not None:
+            direction = direction + spreading.sample(rng, n)
+        amplitude = np.sqrt(2.0 * self.sea_state.spectrum.density(omega) * width)
+        omega_e = encounter_frequency(omega, direction, self.speed_m_s)
+        rao = ShipResponse(self.hull).rao(omega, direction, self.speed_m_s)
+        elevation = amplitude * np.exp(1j * phase)
+        coefficients = elevation[:, None] * rao
+        # Fold ω_e < 0 to |ω_e| with the complex amplitude conjugated (same real signal).
+        negative = omega_e < 0.0
+        elevation = np.where(negative, np.conj(elevation), elevation)
+        coefficients = np.where(negative[:, None], np.conj(coefficients), coefficients)
+        folded = np.abs(omega_e)
+        derivatives = np.hstack(
+            [
+                coefficients,
+                1j * folded[:, None] * coefficients,
+                -(folded[:, None] ** 2) * coefficients,
+            ]
+        )
+        object.__setattr__(
+            self,
+            "_components",
+            WaveComponents(omega, direction, amplitude, phase, omega_e, float(width)),
+        )
+        object.__setattr__(self, "_encounter_folded", folded)
+        object.__setattr__(self, "_coefficients", derivatives)
+        object.__setattr__(self, "_elevation_coefficients", elevation[:, None])
+
+    @property
+    def components(self) -> WaveComponents:
+        """The wave components (frequencies, directions, amplitudes, phases)."""
+        return self._components
+
+    @property
+    def response(self) -> ShipResponse:
+        """The ship response model used."""
+        return ShipResponse(self.hull)
+
+    def displacements(self, time_s: ArrayLike) -> ShipDisplacements:
+        """Exact sums of sinusoids and their first two derivatives.
+
+        Vectorised: matrix products over blocks of times (100 000 times × 200 components
+        take about half a second on one core).
+
+        Args:
+            time_s: Times [s], scalar or shape (n,).
+        """
+        t = _as_times(time_s)
+        values = sum_of_sinusoids(t, self._encounter_folded, self._coefficients)
+        return ShipDisplacements(t, values[:, :6], values[:, 6:12], values[:, 12:])
+
+    def wave_elevation(self, time_s: ArrayLike) -> NDArray[np.float64]:
+        """Undisturbed wave elevation at the reference point in the ship's time [m], (n,)."""
+        t = _as_times(time_s)
+        return sum_of_sinusoids(t, self._encounter_folded, self._elevation_coefficients)[:, 0]
+
+    def write_csv(
+        self, path: str | os.PathLike[str], time_s: ArrayLike, *, angle_unit: str = "deg"
+    ) -> None:
+        """Write the displacements at ``time_s`` as a ship-motion CSV file.
+
+        The file has the schema :class:`~rmp_pin.motion.recorded_ship_motion.RecordedShipMotion`
+        reads (z-up convention).
+
+        Args:
+            path: The CSV file to write.
+            time_s: Sample times [s], strictly increasing.
+            angle_unit: ``"deg"`` or ``"rad"`` for the angle columns.
+        """
+        from rmp_pin.motion.recorded_ship_motion import write_ship_motion_csv
+
+        t = _as_times(time_s)
+        write_ship_motion_csv(path, t, self.displacements(t).position, angle_unit=angle_unit)
+
+    def describe(self) -> dict[str, object]:
+        """Type, sea state, hull, heading [deg], speed, seed and discretisation."""
+        return {
+            "type": type(self).__name__,
+            "sea_state": self.sea_state.describe(),
+            "hull": self.hull.describe(),
+            "wave_heading_deg": math.degrees(self.wave_heading_rad),
+            "speed_m_s": self.speed_m_s,
+            "seed": self.seed,
+            "n_frequencies": self.n_frequencies,
+            "frequency_range_rad_s": list(self.frequency_range_rad_s or ()),
+            "duration_s": self.duration_s if math.isfinite(self.duration_s) else None,
+        }

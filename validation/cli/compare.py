@@ -1,0 +1,118 @@
+"""``rmp-pin compare``: several controllers on the same deck, side by side.
+
+Per controller: the MII count and times, the MIIs matched to the first controller's within
+the 5-s window of Thesis §5.5, the largest COP excursion, RMS torques and the wall time of
+one control step. One table on screen; in ``--out DIR``: ``summary.csv``,
+``matched_events.csv`` and each trial's folder
+(:func:`validation.studies.compare.compare_controllers`;
+with several ``--stance-deg``, one sub-folder per stance and a ``stance_deg`` column).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+import pandas as pd
+
+from controllers.registry import make_setup
+from rmp_pin.atomic import atomic_path, check_writable
+from rmp_pin.exceptions import ParameterError
+from validation.cli.deck_options import add_deck_arguments, deck_motion_from_args
+from validation.studies.compare import compare_controllers
+
+NAME = "compare"
+HELP = "compare balance controllers (e.g. vmc,qp) on the same deck: MIIs, COP, torques, µs/step"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Flags of ``rmp-pin compare``."""
+    add_deck_arguments(parser, stance=False)
+    parser.add_argument(
+        "--stance-deg",
+        nargs="+",
+        default=["90"],
+        metavar="DEG",
+        help="stance angle(s) [deg], separated by spaces or commas: 0 faces the bow, "
+        "90 faces port (default 90)",
+    )
+    parser.add_argument(
+        "--controllers",
+        default="vmc,qp",
+        help="comma-separated controller names; the first is the reference "
+        "for event matching (default vmc,qp)",
+    )
+    parser.add_argument("--model", default="rmp", help="rmp (ankle/hip) or ip (ankle only)")
+    parser.add_argument(
+        "--duration",
+        type=float,
+        default=None,
+        metavar="S",
+        help="simulated time [s] (default: the whole record; 300 s for --deck)",
+    )
+    parser.add_argument(
+        "--window-s",
+        type=float,
+        default=5.0,
+        help="event-matching window [s] (default 5, Thesis §5.5)",
+    )
+    parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    parser.add_argument(
+        "--format",
+        choices=("parquet", "csv"),
+        default="parquet",
+        help="trial time-series format (default parquet)",
+    )
+
+
+def stances_deg(tokens: list[str]) -> list[float]:
+    """``["0", "45,90"]`` → ``[0.0, 45.0, 90.0]``; a clear error for anything else."""
+    values = []
+    for token in tokens:
+        for part in token.split(","):
+            try:
+                values.append(float(part))
+            except ValueError:
+                raise ParameterError("--stance-deg", part, "angles in degrees") from None
+    return values
+
+
+def run(args: argparse.Namespace) -> int:
+    """Compare, print the table, write the files."""
+    if args.duration is not None and not (args.duration > 0 and math.isfinite(args.duration)):
+        raise ParameterError("--duration", args.duration, "a finite number of seconds > 0")
+    names = [name.strip() for name in args.controllers.split(",") if name.strip()]
+    args.stance_deg = stances_deg(args.stance_deg)
+    for stance in args.stance_deg:  # every flag checked before the first simulation
+        if not math.isfinite(stance):
+            raise ParameterError("--stance-deg", stance, "finite angles in degrees")
+    for name in names:
+        make_setup(args.model, name)
+    check_writable(args.out, folder=True)
+    results = []
+    for stance in args.stance_deg:
+        deck = deck_motion_from_args(args, stance_deg=stance, duration_s=args.duration or 300.0)
+        result = compare_controllers(
+            deck, names, model=args.model, duration_s=args.duration, window_s=args.window_s
+        )
+        print(f"stance {stance:g}°, model {args.model}, window {args.window_s:g} s")
+        print(result.table())
+        print()
+        results.append((stance, result))
+    out = Path(args.out)
+    if len(results) == 1:
+        results[0][1].save(out, format=args.format)
+    else:
+        with atomic_path(out) as tmp:
+            tmp.mkdir(parents=True)
+            for stance, result in results:
+                result.save(tmp / f"stance_{stance:g}", format=args.format)
+            for name in ("summaries", "matched_events"):
+                frame = pd.concat(
+                    [getattr(r, name).assign(stance_deg=s) for s, r in results], ignore_index=True
+                )
+                file = "summary.csv" if name == "summaries" else "matched_events.csv"
+                frame.to_csv(tmp / file, index=False, float_format="%.6g")
+    print(f"Written to {out}/")
+    return 0

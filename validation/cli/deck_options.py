@@ -1,0 +1,164 @@
+"""Command-line options that choose a deck motion, shared by every command that simulates.
+
+``MOTION.csv`` (a ship motion record, :mod:`rmp_pin.motion.recorded_ship_motion`),
+``--deck regular`` (the built-in regular wave, :class:`rmp_pin.RegularWaveShipMotion`) or
+``--deck sea`` (the built-in research vessel in an irregular sea, :mod:`rmp_pin.presets`,
+with ``--hs-m``, ``--tp-s``, ``--gamma``, ``--wave-heading-deg``, ``--speed-mps``,
+``--seed`` and the ship's dimensions), plus where the person stands
+(``--deck-point-m X,Y,Z`` in ship coordinates; default the origin, or the lab for
+``--deck sea``) and which way they face (``--stance-deg``: 0 faces the bow, 90 faces port).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from rmp_pin.exceptions import ParameterError
+from rmp_pin.motion.deck_motion import DeckMotion
+from rmp_pin.motion.recorded_ship_motion import RecordedShipMotion
+from rmp_pin.motion.ship_motion import RegularWaveShipMotion, ShipMotion
+
+BUILTIN_DECKS = ("regular", "sea")
+
+
+def parse_triple(text: str, flag: str) -> tuple[float, float, float]:
+    """``"x,y,z"`` → three floats; a clear error naming the flag otherwise."""
+    parts = text.split(",")
+    try:
+        values = tuple(float(p) for p in parts)
+    except ValueError:
+        values = ()
+    if len(values) != 3 or not all(np.isfinite(values)):
+        raise ParameterError(flag, text, "three finite numbers separated by commas, e.g. 0,0,2")
+    return (values[0], values[1], values[2])
+
+
+def add_deck_arguments(parser: argparse.ArgumentParser, *, stance: bool = True) -> None:
+    """Add ``MOTION``, ``--deck``, ``--convention``, ``--deck-point-m`` (and ``--stance-deg``)."""
+    parser.add_argument(
+        "motion",
+        nargs="?",
+        metavar="MOTION.csv",
+        help="ship motion record (time_s, surge_m, sway_m, heave_m, "
+        "roll_deg|rad, pitch_deg|rad, yaw_deg|rad)",
+    )
+    parser.add_argument(
+        "--deck", choices=BUILTIN_DECKS, help="a built-in deck motion instead of MOTION.csv"
+    )
+    parser.add_argument(
+        "--convention",
+        choices=("z-up", "ned"),
+        default="z-up",
+        help="axes of MOTION.csv: z-up (x bow, y port, z up) or ned "
+        "(x forward, y starboard, z down, as motion sensors output)",
+    )
+    parser.add_argument(
+        "--deck-point-m",
+        default=None,
+        metavar="X,Y,Z",
+        help="the person's position in ship coordinates [m] "
+        "(default 0,0,0; the ship's lab for --deck sea)",
+    )
+    sea = parser.add_argument_group("built-in sea (--deck sea)")
+    sea.add_argument("--hs-m", type=float, default=None, help="significant wave height [m] (3)")
+    sea.add_argument("--tp-s", type=float, default=None, help="peak period [s] (9)")
+    sea.add_argument(
+        "--gamma", type=float, default=None, help="JONSWAP peak enhancement (DNV-RP-C205)"
+    )
+    sea.add_argument(
+        "--wave-heading-deg",
+        type=float,
+        default=None,
+        help="wave heading relative to the bow [deg], 180 = head seas (135)",
+    )
+    sea.add_argument("--speed-mps", type=float, default=None, help="ship speed [m/s] (2.5)")
+    sea.add_argument("--seed", type=int, default=None, help="random sea seed (2012)")
+    sea.add_argument("--ship-length-m", type=float, default=None, help="waterline length (68)")
+    sea.add_argument("--ship-beam-m", type=float, default=None, help="beam [m] (12.8)")
+    sea.add_argument("--ship-draught-m", type=float, default=None, help="draught [m] (4.6)")
+    sea.add_argument("--block-coefficient", type=float, default=None, help="C_B (0.53)")
+    sea.add_argument("--gm-m", type=float, default=None, help="metacentric height [m] (1.0)")
+    if stance:
+        parser.add_argument(
+            "--stance-deg",
+            type=float,
+            default=90.0,
+            help="stance angle [deg]: 0 faces the bow, 90 faces port (default 90)",
+        )
+
+
+def sea_ship_motion_from_args(args: argparse.Namespace, duration_s: float) -> ShipMotion:
+    """The built-in sea's ship motion with the command line's sea and ship options."""
+    from rmp_pin.presets import (
+        DEFAULT_SEED,
+        default_sea_ship_motion,
+        research_vessel_hull,
+        trial_sea_state,
+    )
+
+    return default_sea_ship_motion(
+        sea_state=trial_sea_state(
+            significant_wave_height_m=args.hs_m,
+            peak_period_s=args.tp_s,
+            peak_enhancement=args.gamma,
+        ),
+        hull=research_vessel_hull(
+            length_m=args.ship_length_m,
+            beam_m=args.ship_beam_m,
+            draught_m=args.ship_draught_m,
+            block_coefficient=args.block_coefficient,
+            metacentric_height_m=args.gm_m,
+        ),
+        wave_heading_deg=args.wave_heading_deg,
+        speed_m_s=args.speed_mps,
+        duration_s=duration_s,
+        seed=DEFAULT_SEED if args.seed is None else args.seed,
+    )
+
+
+def ship_motion_from_args(args: argparse.Namespace, duration_s: float = 300.0) -> ShipMotion:
+    """The ship motion chosen on the command line (``duration_s`` for ``--deck sea``)."""
+    if args.motion and args.deck:
+        raise ParameterError("--deck", args.deck, "either MOTION.csv or --deck, not both")
+    if args.deck and args.convention != "z-up":
+        raise ParameterError(
+            "--convention", args.convention, "only with MOTION.csv (a built-in deck is z-up)"
+        )
+    if args.deck == "regular":
+        return RegularWaveShipMotion()
+    if args.deck == "sea":
+        return sea_ship_motion_from_args(args, duration_s)
+    if not args.motion:
+        raise ParameterError("MOTION.csv", None, "a motion file, or --deck regular|sea")
+    return RecordedShipMotion.from_csv(Path(args.motion), convention=args.convention)
+
+
+def deck_point_from_args(args: argparse.Namespace) -> tuple[float, float, float]:
+    """``--deck-point-m``, or its default (the lab for ``--deck sea``, else the origin)."""
+    if args.deck_point_m is not None:
+        return parse_triple(args.deck_point_m, "--deck-point-m")
+    if args.deck == "sea":
+        from rmp_pin.presets import LAB_DECK_POINT_IN_SHIP_M
+
+        return LAB_DECK_POINT_IN_SHIP_M
+    return (0.0, 0.0, 0.0)
+
+
+def deck_motion_from_args(
+    args: argparse.Namespace, stance_deg: float | None = None, duration_s: float = 300.0
+) -> DeckMotion:
+    """The deck motion chosen on the command line, at ``stance_deg`` or ``--stance-deg``.
+
+    Args:
+        args: Parsed flags of :func:`add_deck_arguments`.
+        stance_deg: Stance angle [deg]; default ``--stance-deg``.
+        duration_s: Length of a built-in sea to synthesise [s].
+    """
+    stance = args.stance_deg if stance_deg is None else stance_deg
+    if not np.isfinite(stance):
+        raise ParameterError("--stance-deg", stance, "a finite angle in degrees")
+    ship = ship_motion_from_args(args, duration_s)
+    return DeckMotion.from_stance_deg(ship, stance, deck_point_from_args(args))

@@ -1,0 +1,88 @@
+"""``rmp-pin demo``: the built-in default sea, IP and RMP at 0°, 45° and 90°."""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+from tqdm import tqdm
+
+from rmp_pin.atomic import check_writable
+from rmp_pin.exceptions import ParameterError
+from validation.cli.deck_options import (
+    add_deck_arguments,
+    deck_point_from_args,
+    ship_motion_from_args,
+)
+from validation.studies.demo import SCENE_FILE, demo_tasks, mii_count_table, run_demo
+
+NAME = "demo"
+HELP = "5-minute IP and RMP trials at 0°, 45° and 90° on the built-in sea; MII counts"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Flags of ``rmp-pin demo`` (the sea and ship flags of ``--deck sea``)."""
+    add_deck_arguments(parser, stance=False)
+    parser.set_defaults(deck="sea")
+    parser.add_argument(
+        "--duration",
+        type=float,
+        default=300.0,
+        metavar="S",
+        help="simulated time per trial [s] (default 300)",
+    )
+    parser.add_argument(
+        "--out", default="out/demo", metavar="DIR", help="output folder (default out/demo)"
+    )
+    parser.add_argument(
+        "--workers", type=int, default=None, help="worker processes (default: one per core)"
+    )
+    parser.add_argument(
+        "--fps", type=float, default=15.0, help="frame rate of each scene.html (default 15)"
+    )
+    parser.add_argument(
+        "--no-render", action="store_true", help="write the trials only: no scene.html, no plots"
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the six trials (each written, with its scene and plots, by its worker)."""
+    if args.motion:
+        args.deck = None
+    if args.workers is not None and args.workers < 1:
+        raise ParameterError("--workers", args.workers, "a whole number >= 1")
+    out = check_writable(args.out, folder=True)
+    ship = ship_motion_from_args(args, duration_s=args.duration)
+    tasks = demo_tasks(
+        ship,
+        deck_point_from_args(args),
+        args.duration,
+        out=out,
+        render_fps=None if args.no_render else args.fps,
+    )
+    start = time.perf_counter()
+    with tqdm(total=len(tasks), unit="trial", desc="demo", leave=False) as bar:
+        trials = run_demo(tasks, workers=args.workers, on_done=lambda _: bar.update(1))
+    wall = time.perf_counter() - start
+    table = mii_count_table(trials, tasks)
+    counts = table.pivot(index="stance_deg", columns="model", values="mii_count")
+    print(f"MII counts, {args.duration:g}-s trials ({describe_deck(args)}):")
+    print(counts.to_string())
+    falls = int(table["falls"].sum())
+    if falls:
+        print(f"falls: {falls}")
+    print(f"{len(tasks)} trials in {wall:.1f} s, written to {out}/")
+    if not args.no_render:
+        print(f"each trial folder has {SCENE_FILE} (open it in a browser) and PNG plots")
+    return 0
+
+
+def describe_deck(args: argparse.Namespace) -> str:
+    """One line describing the deck motion used."""
+    if args.motion:
+        return f"ship motion {args.motion}"
+    if args.deck == "regular":
+        return "built-in regular wave"
+    hs = 3.0 if args.hs_m is None else args.hs_m
+    tp = 9.0 if args.tp_s is None else args.tp_s
+    return f"built-in sea: Hs {hs:g} m, Tp {tp:g} s, research vessel, person in the lab"

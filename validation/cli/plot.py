@@ -1,0 +1,51 @@
+"""``rmp-pin plot``: PNG plots of a saved trial (matplotlib, no display needed).
+
+Writes ``top_view.png`` (capture point and centre of pressure paths over the support
+rectangle, MIIs marked) and ``time_series.png`` (ankle, hip and leg over time, and the
+strategy, MIIs marked) into ``--output-dir`` (default: the trial folder).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from rmp_pin.trial import Trial
+from validation.render.trial_plots import PlotSize, plot_trial
+
+NAME = "plot"
+HELP = "Plot a saved trial: ICP/COP top view and joints/strategy over time, as PNG files."
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the arguments of ``rmp-pin plot``."""
+    parser.add_argument("trial", metavar="TRIAL_DIR", help="folder written by Trial.save")
+    parser.add_argument(
+        "--output-dir", metavar="DIR", help="folder for the PNG files (default: TRIAL_DIR)"
+    )
+    parser.add_argument(
+        "--width",
+        type=int,
+        default=1200,
+        help="width of each figure in pixels (default: %(default)s)",
+    )
+    parser.add_argument(
+        "--height",
+        type=int,
+        default=800,
+        help="height of each figure in pixels (default: %(default)s)",
+    )
+    parser.add_argument(
+        "--dpi",
+        type=int,
+        default=100,
+        help="dots per inch; text scales with it (default: %(default)s)",
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    """Load the trial and write the plots."""
+    size = PlotSize(args.width, args.height, args.dpi)
+    trial = Trial.load(args.trial)
+    for path in plot_trial(trial, args.output_dir or args.trial, size):
+        print(f"Written {path}")
+    return 0

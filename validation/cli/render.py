@@ -1,0 +1,128 @@
+"""``rmp-pin render``: a saved trial as an offline HTML animation, a PNG frame or an MP4.
+
+``--html`` needs nothing but Python: the file inlines meshcat's viewer and the animation
+and plays in any browser without a network or a server. ``--png`` and ``--mp4`` open
+that animation in headless Chromium (software WebGL) and, for MP4, encode the frames with
+ffmpeg; both are Debian packages (``apt-get install -y chromium ffmpeg``).
+
+Size and speed: the HTML costs about 290 bytes per frame plus 0.85 MB of viewer
+(300 s at 30 frames/s ≈ 3.5 MB). Use ``--fps`` (e.g. 10) or ``--start-s``/``--end-s``
+to make it smaller; three.js interpolates between frames while it plays. An MP4 takes
+one screenshot per frame, about 0.05-0.2 s each at 1280 × 720.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+from pathlib import Path
+
+from rmp_pin.exceptions import ParameterError
+from rmp_pin.trial import Trial
+from validation.render.frame_span import FrameSpan
+from validation.render.headless_browser import CHROMIUM_NAMES, check_size, find_program
+from validation.render.meshcat_html import write_meshcat_html
+from validation.render.record import record_mp4, record_png
+from validation.render.scene import Scene, SceneStyle
+
+NAME = "render"
+HELP = "Render a saved trial: offline HTML animation (meshcat), PNG frame or MP4 video."
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the arguments of ``rmp-pin render``."""
+    parser.add_argument("trial", metavar="TRIAL_DIR", help="folder written by Trial.save")
+    parser.add_argument(
+        "--html", metavar="OUT.html", help="write the self-contained HTML animation here"
+    )
+    parser.add_argument(
+        "--png", metavar="OUT.png", help="write one frame, at --at-s, here (headless Chromium)"
+    )
+    parser.add_argument(
+        "--at-s",
+        type=float,
+        metavar="T",
+        help="trial time of the --png frame in seconds (default: --start-s)",
+    )
+    parser.add_argument(
+        "--mp4",
+        metavar="OUT.mp4",
+        help="write the span as a video here (headless Chromium + ffmpeg)",
+    )
+    parser.add_argument(
+        "--start-s",
+        type=float,
+        metavar="T",
+        help="first frame's trial time in seconds (default: trial start)",
+    )
+    parser.add_argument(
+        "--end-s", type=float, metavar="T", help="last trial time in seconds (default: trial end)"
+    )
+    parser.add_argument(
+        "--fps",
+        type=float,
+        default=30.0,
+        help="frames per second of the animation and video "
+        "(default: %(default)s; lower it to shrink the HTML)",
+    )
+    parser.add_argument(
+        "--width", type=int, default=1280, help="PNG/MP4 width in pixels (default: %(default)s)"
+    )
+    parser.add_argument(
+        "--height", type=int, default=720, help="PNG/MP4 height in pixels (default: %(default)s)"
+    )
+    parser.add_argument(
+        "--mii-flash-s",
+        type=float,
+        default=1.0,
+        help="seconds the support rectangle stays red after an MII (default: %(default)s)",
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    """Build the scene, write the HTML, then record the PNG and MP4 if asked."""
+    if not (args.html or args.png or args.mp4):
+        raise ParameterError("output", None, "at least one of --html, --png, --mp4", NAME)
+    if args.png or args.mp4:
+        check_size(args.width, args.height, NAME)
+        find_program(CHROMIUM_NAMES)  # fail before any work when a program is missing
+    if args.mp4:
+        find_program(("ffmpeg",))
+    trial = Trial.load(args.trial)
+    span = FrameSpan.of_trial(trial, start_s=args.start_s, end_s=args.end_s, fps=args.fps)
+    at_s = span.start_s if args.at_s is None else args.at_s
+    if args.png and not span.contains(at_s):
+        raise ParameterError(
+            "at_s",
+            at_s,
+            f"inside the rendered span [{span.start_s:g}, {span.start_s + span.duration_s:g}] s",
+            NAME,
+        )
+    scene = Scene.from_trial(
+        trial,
+        span,
+        SceneStyle(mii_flash_s=args.mii_flash_s),
+        title=f"{trial.metadata.get('model', 'rmp')}: {Path(args.trial)}",
+    )
+    with tempfile.TemporaryDirectory(prefix="rmp-pin-render-") as scratch:
+        html = Path(args.html) if args.html else Path(scratch) / "scene.html"
+        write_meshcat_html(scene, html)
+        if args.html:
+            _report(html, f"{span.frame_count} frames at {span.fps:g} frames/s")
+        if args.png:
+            _report(
+                record_png(html, args.png, at_s=at_s, width_px=args.width, height_px=args.height),
+                f"t = {at_s:g} s",
+            )
+        if args.mp4:
+            _report(
+                record_mp4(html, args.mp4, span, width_px=args.width, height_px=args.height),
+                f"{span.frame_count} frames",
+            )
+    return 0
+
+
+def _report(path: Path, what: str) -> None:
+    size_mb = path.stat().st_size / 1e6
+    print(f"Written {path} ({what}, {size_mb:.2f} MB)", file=sys.stdout)

@@ -1,0 +1,95 @@
+"""``rmp-pin simulate``: one trial on a ship motion record or a built-in deck."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+from tqdm import tqdm
+
+from controllers.registry import make_setup
+from rmp_pin.atomic import check_writable
+from rmp_pin.exceptions import ParameterError
+from validation.cli.deck_options import add_deck_arguments, deck_motion_from_args
+from validation.studies.trials import DEFAULT_DURATION_S, default_duration_s, run_trial
+
+NAME = "simulate"
+HELP = "simulate one trial and predict its MIIs"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Flags of ``rmp-pin simulate``."""
+    add_deck_arguments(parser)
+    parser.add_argument("--model", default="rmp", help="rmp (ankle/hip) or ip (ankle only)")
+    parser.add_argument(
+        "--controller",
+        default="vmc",
+        help="vmc (thesis ch. 4), qp, or pd (a joint PD hold, no MIIs)",
+    )
+    parser.add_argument(
+        "--duration",
+        type=float,
+        default=None,
+        metavar="S",
+        help="simulated time [s] (default: the whole record; 300 s for --deck)",
+    )
+    parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    parser.add_argument(
+        "--format",
+        choices=("parquet", "csv"),
+        default="parquet",
+        help="time-series file format (default parquet)",
+    )
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def format_summary(summary: dict[str, object], out: Path) -> str:
+    """The one-screen summary printed at the end."""
+    times = summary["mii_times_s"]
+    assert isinstance(times, list)
+    lines = [
+        f"model            {summary['model']}",
+        f"simulated        {summary['duration_s']:.1f} s",
+        f"MIIs             {summary['mii_count']}"
+        + (
+            f"  ({summary['mii_count'] / summary['duration_s'] * 60:.2f} per minute)"  # type: ignore[operator]
+            if summary["duration_s"]
+            else ""
+        ),
+        "MII times [s]    " + (", ".join(f"{t:.1f}" for t in times) if times else "none"),
+        f"falls            {summary['falls']}",
+        f"ankle/hip share  {100 * float(summary['ankle_hip_share']):.1f} % of the time",  # type: ignore[arg-type]
+        f"max |COP| x, y   {summary['max_abs_cop_x_m']:.3f} m, {summary['max_abs_cop_y_m']:.3f} m",
+        f"written to       {out}/",
+    ]
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Simulate, save, summarise."""
+    if args.duration is not None and not (args.duration > 0 and math.isfinite(args.duration)):
+        raise ParameterError("--duration", args.duration, "a finite number of seconds > 0")
+    make_setup(args.model, args.controller)  # unknown names fail before any work
+    out = check_writable(args.out, folder=True)
+    deck = deck_motion_from_args(args, duration_s=args.duration or DEFAULT_DURATION_S)
+    duration = args.duration or default_duration_s(deck.ship_motion)
+    ticks = round(duration / 0.01)
+    with tqdm(
+        total=ticks,
+        unit="step",
+        desc=f"{args.model}/{args.controller}",
+        disable=args.no_progress or duration < 20,
+        leave=False,
+    ) as bar:
+        trial = run_trial(
+            deck,
+            model=args.model,
+            controller=args.controller,
+            duration_s=duration,
+            progress=bar.update,
+        )
+    trial.metadata["motion_file"] = str(args.motion) if args.motion else None
+    trial.save(out, format=args.format)
+    print(format_summary(trial.summary(), out))
+    return 0

@@ -1,0 +1,158 @@
+"""``rmp-pin sweep``: MII rate against heading, sea state, stance and model.
+
+Every combination of the axes is simulated in the built-in default sea
+(:mod:`validation.studies.sweep`), on local worker processes or a Dask cluster; the results go
+to ``DIR/sweep.parquet`` and the operability polar plot to ``DIR/operability.png``.
+Rerunning on the same ``DIR`` skips what is done.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+
+from rmp_pin.atomic import check_writable
+from rmp_pin.exceptions import ParameterError
+from validation.render.operability_plot import DEFAULT_CRITERION_MII_PER_MINUTE, plot_operability
+from validation.studies.sweep import (
+    DEFAULT_PEAK_PERIOD_S,
+    SWEEP_MODELS,
+    parse_axis,
+    run_sweep,
+    sweep_tasks,
+)
+
+NAME = "sweep"
+HELP = "Simulate every heading x sea state x stance x model; MII per minute table and polar plot."
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options of ``rmp-pin sweep``."""
+    axes = parser.add_argument_group("sweep axes ('start:stop:step', stop included, or a,b,c)")
+    axes.add_argument(
+        "--headings",
+        default="0:180:30",
+        metavar="SPEC",
+        help="mean wave directions in the ship frame, degrees: 0 following, "
+        "90 beam from starboard, 180 head sea (default: %(default)s)",
+    )
+    axes.add_argument(
+        "--hs",
+        "--hs-m",
+        dest="hs",
+        default="1,2,3,4,5",
+        metavar="SPEC",
+        help="significant wave heights in metres (default: %(default)s)",
+    )
+    axes.add_argument(
+        "--stance-deg",
+        default="0,45,90",
+        metavar="SPEC",
+        help="stances in degrees, 0 facing the bow, 90 facing port (default: %(default)s)",
+    )
+    axes.add_argument(
+        "--models",
+        default="graham,ip,rmp",
+        metavar="LIST",
+        help=f"comma-separated, from {', '.join(SWEEP_MODELS)} (default: %(default)s)",
+    )
+    parser.add_argument(
+        "--tp",
+        "--tp-s",
+        dest="tp",
+        type=float,
+        default=DEFAULT_PEAK_PERIOD_S,
+        metavar="S",
+        help="peak period in seconds (default: %(default)s)",
+    )
+    parser.add_argument(
+        "--controller",
+        default="vmc",
+        help="controller set-up of the simulated models (default: %(default)s)",
+    )
+    parser.add_argument(
+        "--duration",
+        type=float,
+        default=300.0,
+        metavar="S",
+        help="simulated seconds per task (default: %(default)s)",
+    )
+    parser.add_argument(
+        "--seed",
+        type=int,
+        default=2012,
+        help="base seed; each task's sea seed is derived from it (default: %(default)s)",
+    )
+    parser.add_argument(
+        "--out",
+        required=True,
+        metavar="DIR",
+        help="result folder (tasks/, sweep.parquet, operability.png)",
+    )
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        metavar="N",
+        help=f"local worker processes (default: all cores, {os.cpu_count()})",
+    )
+    where.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="run on a Dask distributed cluster, e.g. tcp://host:8786",
+    )
+    parser.add_argument(
+        "--criterion",
+        type=float,
+        default=DEFAULT_CRITERION_MII_PER_MINUTE,
+        metavar="RATE",
+        help="operability criterion in MII per minute (default: %(default)s)",
+    )
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the sweep, write the table and the plot, print a summary."""
+    if not (args.criterion > 0.0 and math.isfinite(args.criterion)):
+        raise ParameterError("--criterion", args.criterion, "a finite MII rate per minute > 0")
+    check_writable(args.out, folder=True)
+    models = [m.strip() for m in args.models.split(",") if m.strip()]
+    for model in models:
+        if model not in SWEEP_MODELS:
+            raise ParameterError(
+                "--models", args.models, f"names from {list(SWEEP_MODELS)}", "rmp-pin sweep"
+            )
+    tasks = sweep_tasks(
+        headings_deg=parse_axis(args.headings, "--headings"),
+        hs_m=parse_axis(args.hs, "--hs"),
+        stances_deg=parse_axis(args.stance_deg, "--stance-deg"),
+        models=models,
+        duration_s=args.duration,
+        tp_s=args.tp,
+        controller=args.controller,
+        base_seed=args.seed,
+    )
+    from controllers.registry import make_setup
+
+    for model in sorted({m for m in models if m != "graham"}):
+        make_setup(model, args.controller)  # a bad controller fails here, not in each task
+    workers = args.workers if args.workers is not None else (os.cpu_count() or 1)
+    outcome = run_sweep(
+        tasks, args.out, workers=workers, scheduler=args.scheduler, progress=not args.no_progress
+    )
+    plot = plot_operability(
+        outcome.table,
+        os.path.join(args.out, "operability.png"),
+        criterion_mii_per_minute=args.criterion,
+    )
+    print(
+        f"{len(outcome.ran)} tasks simulated, {len(outcome.skipped)} already done; "
+        f"table: {outcome.path}; plot: {plot}"
+    )
+    summary = (
+        outcome.table.groupby(["model", "hs_m"])["mii_per_minute"].agg(["mean", "max"]).round(2)
+    )
+    print(summary.to_string())
+    return 0

@@ -1,0 +1,228 @@
+"""``rmp-pin tune TRIALS.csv``: tune a gain the thesis's way (§5.2), score it on held-out trials.
+
+TRIALS.csv has one row per trial (run):
+
+================  ========  =========================================================
+column            required  meaning
+================  ========  =========================================================
+``trial_id``      yes       unique name of the run
+``motion``        yes       ship motion record (CSV, as ``rmp-pin simulate``; a path
+                            relative to TRIALS.csv's folder) or ``regular`` (built-in)
+``stance_deg``    yes       stance angle [deg]: 0 faces the bow, 90 faces port
+``mii_times_s``   yes       observed MII times [s], separated by spaces or ``;``;
+                            empty for none
+``duration_s``    no        simulated time [s]; empty: the whole record (``regular``
+                            needs one)
+``group``         no        unit of the train/test split (e.g. the participant)
+================  ========  =========================================================
+
+With ``--test-fraction F`` a share F of the groups is held out (``--seed``), the gain is
+tuned on the rest and both sides are scored with the tuned gain; without it every trial
+is used for tuning. ``--out`` writes every evaluated gain (``validation.thesis.tuning``'s
+``TUNING_COLUMNS``) as CSV.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from rmp_pin.atomic import atomic_path
+from rmp_pin.exceptions import InputDataError
+from rmp_pin.motion.deck_motion import DeckMotion
+from rmp_pin.motion.recorded_ship_motion import RecordedShipMotion
+from rmp_pin.motion.ship_motion import RegularWaveShipMotion, ShipMotion
+from validation.cli.deck_options import parse_triple
+from validation.thesis.scoring import DEFAULT_WINDOW_S
+from validation.thesis.tables import float_column, read_table, require_columns, text_column
+from validation.thesis.tuning import (
+    GAIN_NAMES,
+    THESIS_COP_GAIN,
+    TuningTrial,
+    evaluate,
+    train_test_split,
+    tune_gain,
+)
+
+NAME = "tune"
+HELP = "tune a controller gain (default eq. (4.1)'s COP gain) on trials, score held-out ones"
+
+REQUIRED_COLUMNS = ("trial_id", "motion", "stance_deg", "mii_times_s")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Flags of ``rmp-pin tune``."""
+    parser.add_argument("trials", metavar="TRIALS.csv", help="trials to tune on (see the docs)")
+    parser.add_argument("--gain", choices=GAIN_NAMES, default="cop_gain", help="gain to tune")
+    parser.add_argument(
+        "--start", type=float, default=THESIS_COP_GAIN, help="first gain (default %(default)s)"
+    )
+    parser.add_argument("--model", choices=("rmp", "ip"), default="rmp", help="model")
+    parser.add_argument(
+        "--convention",
+        choices=("z-up", "ned"),
+        default="z-up",
+        help="axes of the motion records (as rmp-pin simulate)",
+    )
+    parser.add_argument(
+        "--deck-point-m",
+        default="0,0,0",
+        metavar="X,Y,Z",
+        help="the person's position in ship coordinates [m]",
+    )
+    parser.add_argument(
+        "--test-fraction",
+        type=float,
+        default=None,
+        metavar="F",
+        help="share of groups held out for scoring (default: none)",
+    )
+    parser.add_argument("--seed", type=int, default=0, help="seed of the split")
+    parser.add_argument(
+        "--min-ratio",
+        type=float,
+        default=1.05,
+        help="refine until the gain step ratio is at most this",
+    )
+    parser.add_argument(
+        "--max-evaluations", type=int, default=30, help="budget of evaluated gains"
+    )
+    parser.add_argument(
+        "--window-s",
+        type=float,
+        default=DEFAULT_WINDOW_S,
+        help="agreement window [s] (default %(default)s)",
+    )
+    parser.add_argument(
+        "--workers", type=int, default=1, help="processes simulating trials in parallel"
+    )
+    parser.add_argument("--out", metavar="EVALUATIONS.csv", help="write every evaluated gain")
+
+
+def _times(cell: str, source: str, row: int) -> tuple[float, ...]:
+    parts = cell.replace(";", " ").split()
+    try:
+        times = tuple(float(p) for p in parts)
+    except ValueError:
+        raise InputDataError(
+            source,
+            f"{cell!r}: expected times in seconds separated by spaces or ';'",
+            row=row,
+            column="mii_times_s",
+        ) from None
+    if not all(np.isfinite(t) and t >= 0.0 for t in times):
+        raise InputDataError(
+            source, f"{cell!r}: times must be finite and >= 0 s", row=row, column="mii_times_s"
+        )
+    return times
+
+
+def read_trials(
+    path: str | Path,
+    model: str = "rmp",
+    convention: str = "z-up",
+    deck_point_in_ship_m: tuple[float, float, float] = (0.0, 0.0, 0.0),
+) -> list[TuningTrial]:
+    """Read TRIALS.csv (module docstring) into trials."""
+    path = Path(path)
+    source = str(path)
+    table = read_table(path)
+    require_columns(table, REQUIRED_COLUMNS, source)
+    ids = text_column(table, "trial_id", source)
+    motions = text_column(table, "motion", source)
+    stances = float_column(table, "stance_deg", source)
+    groups = text_column(table, "group", source, allow_empty=True) if "group" in table else None
+    records: dict[str, RecordedShipMotion] = {}
+    trials = []
+    for row, (trial_id, motion) in enumerate(zip(ids, motions, strict=True)):
+        ship: ShipMotion
+        if motion == "regular":
+            ship = RegularWaveShipMotion()
+        else:
+            if motion not in records:
+                records[motion] = RecordedShipMotion.from_csv(
+                    path.parent / motion, convention=convention
+                )
+            ship = records[motion]
+        duration_cell = str(table["duration_s"].iloc[row]).strip() if "duration_s" in table else ""
+        duration = None
+        if duration_cell:
+            duration = float_column(table.iloc[[row]], "duration_s", source, minimum=0.0)[0]
+        deck = DeckMotion.from_stance_deg(ship, float(stances[row]), deck_point_in_ship_m)
+        trials.append(
+            TuningTrial(
+                trial_id,
+                deck,
+                _times(str(table["mii_times_s"].iloc[row]), source, row),
+                model=model,
+                duration_s=duration,
+                group=groups[row] if groups else "",
+            )
+        )
+    return trials
+
+
+def _format_scores(title: str, scores: pd.DataFrame) -> str:
+    return f"{title}\n{scores.to_string(float_format=lambda x: f'{x:.3f}')}"
+
+
+def run(args: argparse.Namespace) -> int:
+    """Read, split, tune, score, print (and write the evaluations)."""
+    point = parse_triple(args.deck_point_m, "--deck-point-m")
+    trials = read_trials(args.trials, args.model, args.convention, point)
+    test: tuple[TuningTrial, ...]
+    if args.test_fraction is None:
+        train, test = tuple(trials), ()
+    else:
+        train, test = train_test_split(trials, args.test_fraction, args.seed)
+    result = tune_gain(
+        train,
+        gain_name=args.gain,
+        start=args.start,
+        window_s=args.window_s,
+        min_ratio=args.min_ratio,
+        max_evaluations=args.max_evaluations,
+        workers=args.workers,
+    )
+    print(result.evaluations.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
+    if result.converged:
+        resolution = f"  resolution x{result.resolution_ratio:.3g}"
+    else:
+        resolution = "  (evaluation budget spent: not converged)"
+    print(
+        f"\nbest {result.gain_name} = {result.best_gain:.4g}  training F1 = "
+        f"{result.best_score:.3f}{resolution}"
+    )
+    print(
+        _format_scores(
+            "\ntraining trials",
+            evaluate(
+                result.best_gain,
+                train,
+                gain_name=args.gain,
+                window_s=args.window_s,
+                workers=args.workers,
+            ),
+        )
+    )
+    if test:
+        print(
+            _format_scores(
+                "\nheld-out trials",
+                evaluate(
+                    result.best_gain,
+                    test,
+                    gain_name=args.gain,
+                    window_s=args.window_s,
+                    workers=args.workers,
+                ),
+            )
+        )
+    if args.out:
+        with atomic_path(args.out) as tmp:
+            result.evaluations.to_csv(tmp, index=False)
+        print(f"\nevaluations written to {args.out}")
+    return 0

@@ -1,1 +1,0 @@
-"""Sub-commands of ``rmp-pin``, one module each (see :mod:`validation.cli`)."""

@@ -1,0 +1,4 @@
+"""Looking at trials.
+
+Meshcat scenes, offline HTML, PNG/MP4 by headless Chromium, and plots.
+"""

@@ -1,0 +1,4 @@
+"""Studies built from trials.
+
+Running set-ups, the demo, sweeps, controller comparison, push recovery, worker pools.
+"""

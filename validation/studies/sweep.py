@@ -1,0 +1,539 @@
+"""The operability sweep: MII rate against wave heading, sea state, stance and model.
+
+A sweep is the product of its axes — wave headings, significant wave heights, stances and
+models — each combination a :class:`SweepTask`, simulated for ``duration_s`` in the
+built-in default sea (:mod:`rmp_pin.presets`: the preset research vessel, a JONSWAP sea
+of the given ``Hs`` and ``Tp``, the person in the ship's lab). The result is one table,
+:data:`SWEEP_COLUMNS`, one row per task.
+
+Seeds. Each task's random sea is seeded from the sweep's base seed and the *sea's*
+inputs (``Hs``, ``Tp``, heading, duration) through SHA-256 of their canonical JSON — never
+Python's ``hash()``, which changes between processes — so that a rerun, another machine
+or another worker count gives the same numbers, and every model and stance of one sea
+sees the same waves (common random numbers: model differences are not sea noise).
+
+Resuming. Each finished task is written at once, atomically, to
+``DIR/tasks/<task id>.parquet`` (the id is a hash of every input). A rerun on the same
+``DIR`` skips the tasks whose file exists, so an interrupted sweep loses only the tasks
+in flight; ``DIR/sweep.parquet`` is then rewritten from the task files of this sweep.
+
+Execution. Locally on worker processes (:class:`concurrent.futures.ProcessPoolExecutor`,
+``spawn`` start method; one worker runs in this process), or on a Dask distributed
+cluster when a scheduler address is given (``pip install rmp-pin[dask]``). Workers only
+compute; the calling process writes the files, so a cluster needs no shared file system.
+
+Sweep table columns:
+
+================  =======  =============================================================
+column            dtype    meaning
+================  =======  =============================================================
+task_id           string   hash of every input (the task file's name)
+model             string   "graham", "ip", "ip-planar", "rmp"
+controller        string   controller set-up ("" for graham)
+heading_deg       float64  mean wave direction in the ship frame [deg]: 0 following,
+                           90 beam sea from starboard, 180 head sea
+hs_m              float64  significant wave height [m]
+tp_s              float64  peak period [s]
+stance_deg        float64  stance [deg]: 0 faces the bow, 90 faces port
+duration_s        float64  simulated time [s]
+base_seed         int64    the sweep's base seed
+seed              int64    this task's sea seed (derived, see above)
+n_mii             int64    events of kind "mii"
+n_fall            int64    events of kind "fall"
+n_reset           int64    events of kind "reset"
+mii_per_minute    float64  ``n_mii / (duration_s / 60)``
+wall_time_s       float64  wall-clock time of the task [s] (the only non-reproducible one)
+================  =======  =============================================================
+"""
+
+from __future__ import annotations
+
+import collections
+import concurrent.futures
+import hashlib
+import itertools
+import json
+import logging
+import math
+import multiprocessing
+import queue as queue_module
+import threading
+import time
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import pandas as pd
+from threadpoolctl import threadpool_limits
+
+from rmp_pin.atomic import atomic_path
+from rmp_pin.exceptions import ParameterError, SimulationError
+from rmp_pin.mii import EVENT_KINDS
+from rmp_pin.motion.deck_motion import DeckMotion
+from validation.studies.workers import one_blas_thread
+
+_LOG = logging.getLogger(__name__)
+
+SWEEP_COLUMNS: dict[str, str] = {
+    "task_id": "string",
+    "model": "string",
+    "controller": "string",
+    "heading_deg": "float64",
+    "hs_m": "float64",
+    "tp_s": "float64",
+    "stance_deg": "float64",
+    "duration_s": "float64",
+    "base_seed": "int64",
+    "seed": "int64",
+    "n_mii": "int64",
+    "n_fall": "int64",
+    "n_reset": "int64",
+    "mii_per_minute": "float64",
+    "wall_time_s": "float64",
+}
+
+GRAHAM = "graham"
+SWEEP_MODELS = (GRAHAM, "ip", "ip-planar", "rmp")
+"""Model names a sweep accepts."""
+
+DEFAULT_PEAK_PERIOD_S = 9.0
+"""``Tp`` of the preset trial sea [s] (:data:`rmp_pin.presets.TRIAL_PEAK_PERIOD_S`)."""
+
+TASKS_FOLDER = "tasks"
+TABLE_NAME = "sweep.parquet"
+
+
+@dataclass(frozen=True)
+class SweepTask:
+    """One simulated combination of the sweep.
+
+    Attributes:
+        model: One of :data:`SWEEP_MODELS`.
+        controller: Controller set-up name (ignored for "graham").
+        heading_deg: Mean wave direction in the ship frame [deg], 0–360 (180 head sea).
+        hs_m: Significant wave height [m], > 0.
+        tp_s: Peak period [s], > 0.
+        stance_deg: Stance [deg] (0 faces the bow, 90 faces port).
+        duration_s: Simulated time [s], > 0.
+        base_seed: The sweep's base seed, >= 0.
+    """
+
+    model: str
+    controller: str
+    heading_deg: float
+    hs_m: float
+    tp_s: float
+    stance_deg: float
+    duration_s: float
+    base_seed: int = 2012
+
+    def __post_init__(self) -> None:
+        owner = type(self).__name__
+        if self.model not in SWEEP_MODELS:
+            raise ParameterError("model", self.model, f"one of {list(SWEEP_MODELS)}", owner)
+        if self.model == GRAHAM:
+            object.__setattr__(self, "controller", "")
+        for name, ok, allowed in (
+            ("heading_deg", 0.0 <= self.heading_deg <= 360.0, "0 <= value <= 360 deg"),
+            ("hs_m", 0.0 < self.hs_m <= 20.0, "0 < value <= 20 m"),
+            ("tp_s", 0.0 < self.tp_s <= 30.0, "0 < value <= 30 s"),
+            ("stance_deg", math.isfinite(self.stance_deg), "a finite angle [deg]"),
+            ("duration_s", 0.0 < self.duration_s < math.inf, "a finite duration > 0 s"),
+            (
+                "base_seed",
+                isinstance(self.base_seed, int) and self.base_seed >= 0,
+                "an integer >= 0",
+            ),
+        ):
+            if not ok:
+                raise ParameterError(name, getattr(self, name), allowed, owner)
+        for name in ("heading_deg", "hs_m", "tp_s", "stance_deg", "duration_s"):
+            object.__setattr__(self, name, float(getattr(self, name)))
+
+    @property
+    def seed(self) -> int:
+        """The sea's seed: SHA-256 of the base seed and the sea's inputs (module docstring)."""
+        sea = {
+            "base_seed": self.base_seed,
+            "hs_m": self.hs_m,
+            "tp_s": self.tp_s,
+            "heading_deg": self.heading_deg,
+            "duration_s": self.duration_s,
+        }
+        return int.from_bytes(_digest(sea)[:4], "big") & 0x7FFFFFFF
+
+    @property
+    def task_id(self) -> str:
+        """A readable, unique name: model, heading, Hs, stance and a hash of every input."""
+        return (
+            f"{self.model}_h{self.heading_deg:g}_hs{self.hs_m:g}_s{self.stance_deg:g}_"
+            f"{_digest(asdict(self)).hex()[:12]}"
+        )
+
+
+def _digest(inputs: Mapping[str, object]) -> bytes:
+    canonical = json.dumps(inputs, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(canonical.encode()).digest()
+
+
+def sweep_tasks(
+    *,
+    headings_deg: Iterable[float],
+    hs_m: Iterable[float],
+    stances_deg: Iterable[float],
+    models: Iterable[str],
+    duration_s: float,
+    tp_s: float = DEFAULT_PEAK_PERIOD_S,
+    controller: str = "vmc",
+    base_seed: int = 2012,
+) -> list[SweepTask]:
+    """Every combination of the axes, in the order models × Hs × headings × stances."""
+    return [
+        SweepTask(model, controller, heading, hs, tp_s, stance, duration_s, base_seed)
+        for model, hs, heading, stance in itertools.product(
+            list(models), list(hs_m), list(headings_deg), list(stances_deg)
+        )
+    ]
+
+
+def sea_deck_motion(task: SweepTask) -> DeckMotion:
+    """The seam between the sweep and the sea: the task's deck motion.
+
+    The preset ship and lab deck point in a JONSWAP sea of the task's ``Hs`` and ``Tp``
+    (``γ`` from DNV-RP-C205, the preset ``cos-2s`` spreading), the task's heading and seed
+    (:func:`rmp_pin.presets.default_sea_deck_motion`).
+    """
+    from rmp_pin.presets import default_sea_deck_motion, trial_sea_state
+
+    sea = trial_sea_state(significant_wave_height_m=task.hs_m, peak_period_s=task.tp_s)
+    return default_sea_deck_motion(
+        task.stance_deg,
+        duration_s=task.duration_s,
+        seed=task.seed,
+        sea_state=sea,
+        wave_heading_deg=task.heading_deg,
+    )
+
+
+def task_events(task: SweepTask) -> pd.DataFrame:
+    """The events of one task (schema :data:`rmp_pin.mii.EVENT_COLUMNS`)."""
+    deck = sea_deck_motion(task)
+    if task.model == GRAHAM:
+        from rmp_pin.graham.graham_block import GrahamBlock
+
+        return GrahamBlock().events(deck, task.duration_s)
+    from controllers.registry import make_setup
+    from validation.studies.trials import run_setup
+
+    return run_setup(
+        make_setup(task.model, task.controller), deck, duration_s=task.duration_s
+    ).events
+
+
+def run_task(task: SweepTask) -> dict[str, object]:
+    """Simulate one task; its row of the sweep table (:data:`SWEEP_COLUMNS`)."""
+    start = time.perf_counter()
+    events = task_events(task)
+    counts = events["kind"].value_counts()
+    n = {kind: int(counts.get(kind, 0)) for kind in EVENT_KINDS}
+    return {
+        "task_id": task.task_id,
+        "model": task.model,
+        "controller": task.controller,
+        "heading_deg": task.heading_deg,
+        "hs_m": task.hs_m,
+        "tp_s": task.tp_s,
+        "stance_deg": task.stance_deg,
+        "duration_s": task.duration_s,
+        "base_seed": task.base_seed,
+        "seed": task.seed,
+        "n_mii": n["mii"],
+        "n_fall": n["fall"],
+        "n_reset": n["reset"],
+        "mii_per_minute": n["mii"] / (task.duration_s / 60.0),
+        "wall_time_s": time.perf_counter() - start,
+    }
+
+
+def _frame(rows: Sequence[dict[str, object]]) -> pd.DataFrame:
+    frame = pd.DataFrame(list(rows), columns=list(SWEEP_COLUMNS))
+    return frame.astype(SWEEP_COLUMNS)
+
+
+def task_path(out_dir: str | Path, task: SweepTask) -> Path:
+    """Where a task's one-row result is stored."""
+    return Path(out_dir) / TASKS_FOLDER / f"{task.task_id}.parquet"
+
+
+def _store(out_dir: Path, task: SweepTask, row: dict[str, object]) -> None:
+    with atomic_path(task_path(out_dir, task)) as tmp:
+        _frame([row]).to_parquet(tmp, index=False)
+
+
+@dataclass(frozen=True)
+class SweepOutcome:
+    """What :func:`run_sweep` did.
+
+    Attributes:
+        table: The sweep table of every task (:data:`SWEEP_COLUMNS`).
+        ran: Ids of the tasks simulated by this call.
+        skipped: Ids of the tasks already done (their files existed).
+        path: The merged table's file.
+    """
+
+    table: pd.DataFrame
+    ran: tuple[str, ...]
+    skipped: tuple[str, ...]
+    path: Path
+
+
+def run_sweep(
+    tasks: Sequence[SweepTask],
+    out_dir: str | Path,
+    *,
+    workers: int = 1,
+    scheduler: str | None = None,
+    progress: bool = True,
+) -> SweepOutcome:
+    """Run the tasks not yet done, store each as it finishes, and merge the table.
+
+    Args:
+        tasks: The sweep (:func:`sweep_tasks`).
+        out_dir: Result folder; ``tasks/`` and ``sweep.parquet`` are written there.
+        workers: Local worker processes, >= 1 (1: in this process). Ignored with
+            ``scheduler``.
+        scheduler: Address of a Dask distributed scheduler (``tcp://host:8786``, or a
+            ``LocalCluster``'s ``scheduler_address``); ``None`` for local workers.
+        progress: Show a progress bar (tqdm) on standard error.
+
+    Raises:
+        SimulationError: If some tasks failed; the others are stored and merged first,
+            and a rerun retries only the failed ones.
+    """
+    if not (isinstance(workers, int) and workers >= 1):
+        raise ParameterError("workers", workers, "an integer >= 1", "run_sweep")
+    ids = [task.task_id for task in tasks]
+    if len(set(ids)) != len(ids):
+        raise ParameterError(
+            "tasks", len(ids), "distinct tasks (an axis repeats a value)", "run_sweep"
+        )
+    out = Path(out_dir)
+    (out / TASKS_FOLDER).mkdir(parents=True, exist_ok=True)
+    pending = [task for task in tasks if not task_path(out, task).exists()]
+    skipped = tuple(task.task_id for task in tasks if task not in pending)
+    failures: list[str] = []
+    bar = _progress_bar(len(tasks), len(skipped), progress)
+    try:
+        results = (
+            _dask_results(pending, scheduler)
+            if scheduler is not None
+            else _local_results(pending, workers)
+        )
+        for task, row, error in results:
+            if row is not None:
+                _store(out, task, row)
+            else:
+                failures.append(f"{task.task_id}: {error}")
+            bar.update(1)
+    finally:
+        bar.close()
+    table = merge_task_files(out, [t for t in tasks if task_path(out, t).exists()])
+    if failures:
+        raise SimulationError(
+            f"{len(failures)} of {len(pending)} sweep tasks failed (rerun "
+            f"to retry them): " + "; ".join(failures)
+        )
+    ran = tuple(task.task_id for task in pending)
+    return SweepOutcome(table, ran, skipped, out / TABLE_NAME)
+
+
+def merge_task_files(out_dir: str | Path, tasks: Sequence[SweepTask]) -> pd.DataFrame:
+    """Read the tasks' files, write them as one ``sweep.parquet``, and return it."""
+    out = Path(out_dir)
+    rows = [pd.read_parquet(task_path(out, task)) for task in tasks]
+    table = (pd.concat(rows, ignore_index=True) if rows else _frame([])).astype(SWEEP_COLUMNS)
+    table = table.sort_values(
+        ["model", "hs_m", "heading_deg", "stance_deg"], kind="stable", ignore_index=True
+    )
+    with atomic_path(out / TABLE_NAME) as tmp:
+        table.to_parquet(tmp, index=False)
+    return table
+
+
+_Result = tuple[SweepTask, dict[str, object] | None, str | None]
+
+
+def _guarded(task: SweepTask) -> tuple[dict[str, object] | None, str | None]:
+    """``run_task`` with an rmp-pin error returned as text (it must not end the sweep)."""
+    from rmp_pin.exceptions import RmpPinError
+
+    try:
+        return run_task(task), None
+    except RmpPinError as error:
+        return None, f"{type(error).__name__}: {error}"
+
+
+def _local_results(tasks: Sequence[SweepTask], workers: int) -> Iterator[_Result]:
+    """Results of ``tasks`` on ``workers`` local workers, this process being one of them.
+
+    The pool has ``workers − 1`` processes. Each is fed by a thread of this process that
+    takes the next task from the shared queue and waits for its result; this process's
+    main thread takes tasks from the same queue and runs them itself. So this process
+    computes while the pool's processes start (``spawn``: ~1.5 s of imports each), and
+    no process idles while tasks remain.
+    """
+    if workers == 1 or len(tasks) <= 1:
+        for task in tasks:
+            yield (task, *_guarded(task))
+        return
+    queue = collections.deque(tasks)
+    lock = threading.Lock()
+    # What the drivers report: a result, the error that broke the pool, or None when a
+    # driver has finished.
+    done: queue_module.SimpleQueue[_Result | BaseException | None] = queue_module.SimpleQueue()
+
+    def take() -> SweepTask | None:
+        with lock:
+            return queue.popleft() if queue else None
+
+    def drive(pool: concurrent.futures.ProcessPoolExecutor) -> None:
+        try:
+            while (task := take()) is not None:
+                done.put((task, *pool.submit(_guarded, task).result()))
+        except BaseException as error:  # a broken pool: the sweep stops with it
+            done.put(error)
+        finally:
+            done.put(None)
+
+    running = workers - 1
+
+    def collect(until_finished: bool) -> Iterator[_Result]:
+        """The drivers' results so far, or (``until_finished``) all until they finish."""
+        nonlocal running
+        while running and (until_finished or not done.empty()):
+            item = done.get()
+            if item is None:
+                running -= 1
+            elif isinstance(item, BaseException):
+                raise item
+            else:
+                yield item
+
+    context = multiprocessing.get_context("spawn")
+    with concurrent.futures.ProcessPoolExecutor(
+        workers - 1, mp_context=context, initializer=one_blas_thread
+    ) as pool:
+        for _ in range(workers - 1):
+            threading.Thread(target=drive, args=(pool,), daemon=True).start()
+        try:
+            while (mine := take()) is not None:
+                with threadpool_limits(limits=1, user_api="blas"):  # as the pool's workers
+                    result = _guarded(mine)
+                yield (mine, *result)
+                yield from collect(until_finished=False)
+            yield from collect(until_finished=True)
+        except GeneratorExit:  # the consumer stopped: nothing more can be handed over
+            with lock:
+                queue.clear()
+            raise
+        except BaseException as error:
+            # Interrupted (Ctrl-C, a broken pool, an unexpected error in a task): no new
+            # task starts; the results finished or in flight are handed over to be stored
+            # (so a rerun resumes after them), then the error goes on.
+            with lock:
+                queue.clear()
+            try:
+                yield from collect(until_finished=True)
+            except Exception as later:  # a second failure must not hide the first
+                _LOG.error("while handing over the finished sweep tasks: %r", later)
+            raise error
+
+
+def _dask_results(tasks: Sequence[SweepTask], scheduler: str) -> Iterator[_Result]:
+    try:
+        from distributed import Client, as_completed
+    except ModuleNotFoundError as error:  # pragma: no cover - the test extra has it
+        raise ParameterError(
+            "scheduler",
+            scheduler,
+            "dask distributed installed: pip install rmp-pin[dask]",
+            "run_sweep",
+        ) from error
+    try:
+        client = Client(scheduler, timeout=30)
+    except (OSError, TimeoutError, ValueError) as error:
+        raise ParameterError(
+            "scheduler", scheduler, f"a reachable Dask scheduler ({error})", "run_sweep"
+        ) from error
+    try:
+        futures = {
+            client.submit(_guarded, task, pure=False, key=f"rmp-pin-{task.task_id}"): task
+            for task in tasks
+        }
+        for future in as_completed(futures):
+            yield (futures[future], *future.result())
+    finally:
+        client.close()
+
+
+class _NoBar:
+    def update(self, n: int) -> None:
+        pass
+
+    def close(self) -> None:
+        pass
+
+
+def _progress_bar(total: int, done: int, enabled: bool):  # -> tqdm or _NoBar
+    if not enabled:
+        return _NoBar()
+    from tqdm import tqdm
+
+    return tqdm(total=total, initial=done, unit="task", desc="sweep", dynamic_ncols=True)
+
+
+def parse_axis(spec: str, name: str) -> list[float]:
+    """Values of a sweep axis from ``"start:stop:step"`` (stop included) or ``"a,b,c"``.
+
+    Args:
+        spec: The text, for example ``"0:180:30"`` or ``"1,2,3"``.
+        name: The option's name, for the error message.
+
+    Raises:
+        ParameterError: If the text is neither form, a value is not a finite number, the
+            step is not > 0, or ``stop < start``.
+    """
+    allowed = "'start:stop:step' (stop included, step > 0) or comma-separated numbers"
+    text = spec.strip()
+    try:
+        if ":" in text:
+            start, stop, step = (float(part) for part in text.split(":"))
+            if not (step > 0.0 and stop >= start) or not all(
+                map(math.isfinite, (start, stop, step))
+            ):
+                raise ValueError(text)
+            count = math.floor((stop - start) / step + 1e-9) + 1
+            values = [start + i * step for i in range(count)]
+        else:
+            values = [float(part) for part in text.split(",")]
+    except ValueError:
+        raise ParameterError(name, spec, allowed, "rmp-pin sweep") from None
+    if not values or not all(math.isfinite(v) for v in values):
+        raise ParameterError(name, spec, allowed, "rmp-pin sweep")
+    return [round(v, 9) for v in values]
+
+
+__all__ = [
+    "SWEEP_COLUMNS",
+    "SWEEP_MODELS",
+    "SweepOutcome",
+    "SweepTask",
+    "merge_task_files",
+    "parse_axis",
+    "run_sweep",
+    "run_task",
+    "sea_deck_motion",
+    "sweep_tasks",
+    "task_events",
+    "task_path",
+]

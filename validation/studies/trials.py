@@ -1,0 +1,109 @@
+"""Run a named trial from Python: deck motion + model name + controller name → Trial.
+
+This is the one-call entry point a script uses::
+
+    from rmp_pin import DeckMotion, RegularWaveShipMotion
+    from validation.studies.trials import run_trial
+
+    deck = DeckMotion.from_stance_deg(RegularWaveShipMotion(), stance_deg=90)
+    trial = run_trial(deck, model="rmp", controller="vmc", duration_s=300)
+    print(trial.summary()["mii_times_s"])
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import NDArray
+
+from controllers.registry import Setup, make_setup
+from rmp_pin.controller import Controller
+from rmp_pin.motion.deck_motion import DeckMotion
+from rmp_pin.motion.ship_motion import ShipMotion
+from rmp_pin.person.parameters import RmpParameters
+from rmp_pin.simulation import SimulationSettings, simulate
+from rmp_pin.trial import Trial
+
+DEFAULT_DURATION_S = 300.0
+"""Trial length for a motion without an end (a built-in deck) [s]: a thesis run (§5.4)."""
+
+
+def default_duration_s(ship_motion: ShipMotion) -> float:
+    """The whole record, or :data:`DEFAULT_DURATION_S` for an unbounded motion [s]."""
+    if math.isinf(ship_motion.duration_s):
+        return DEFAULT_DURATION_S
+    return float(ship_motion.duration_s)
+
+
+def run_setup(
+    setup: Setup,
+    deck_motion: DeckMotion,
+    *,
+    duration_s: float | None = None,
+    settings: SimulationSettings | None = None,
+    controller: Controller | None = None,
+    with_detector: bool = True,
+    initial_state: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> Trial:
+    """Simulate a set-up (:func:`controllers.registry.make_setup`) on a deck.
+
+    The one place where a named set-up meets the simulator: its own model (``ip-planar``
+    welds the ankle roll), its controller and its MII detector.
+
+    Args:
+        setup: Parameters, controller and detector.
+        deck_motion: The deck.
+        duration_s: Simulated time [s]; default :func:`default_duration_s`.
+        settings: Control period and integrator.
+        controller: Run this controller instead of the set-up's (e.g. one that wraps it).
+        with_detector: ``False`` to record no MIIs and never reset.
+        initial_state: ``(q_person, v_person)``; default upright at rest.
+        progress: Called with the number of control periods done since the last call.
+    """
+    if duration_s is None:
+        duration_s = default_duration_s(deck_motion.ship_motion)
+    return simulate(
+        deck_motion,
+        setup.controller if controller is None else controller,
+        rmp=setup.rmp_model(),
+        duration_s=duration_s,
+        settings=settings,
+        detector=setup.detector if with_detector else None,
+        model_name=setup.model,
+        initial_state=initial_state,
+        progress=progress,
+    )
+
+
+def run_trial(
+    deck_motion: DeckMotion,
+    *,
+    model: str = "rmp",
+    controller: str = "vmc",
+    duration_s: float | None = None,
+    parameters: RmpParameters | None = None,
+    settings: SimulationSettings | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> Trial:
+    """Simulate ``model`` ("rmp", "ip") with ``controller`` ("vmc", "qp", "pd") on a deck.
+
+    Args:
+        deck_motion: Where and how the person stands on the moving ship.
+        model: Model name (:data:`controllers.registry.MODEL_NAMES`: "rmp", "ip",
+            "ip-planar").
+        controller: Controller name (:func:`controllers.registry.controller_names`).
+        duration_s: Simulated time [s]; default the whole motion record (or 300 s for an
+            unbounded motion).
+        parameters: Base person parameters (thesis §4.4 by default).
+        settings: Control period and integrator.
+        progress: Called with the number of control periods done since the last call.
+    """
+    setup = make_setup(model, controller, parameters)
+    trial = run_setup(
+        setup, deck_motion, duration_s=duration_s, settings=settings, progress=progress
+    )
+    trial.metadata["controller_name"] = controller
+    return trial
