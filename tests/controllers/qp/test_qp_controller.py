@@ -204,34 +204,22 @@ def _reference_solution(deck_motion: DeckMotion) -> NDArray[np.float64]:
     pytest.skip("no exact reference backend (clarabel, proxqp, daqp) installed")
 
 
-BACKENDS = [
-    "osqp",
-    "daqp",
-    "proxqp",
-    "clarabel",
-    "cvxopt",
-    "ecos",
-    "gurobi",
-    "highs",
-    "hpipm",
-    "kvxopt",
-    "mosek",
-    "piqp",
-    "qpalm",
-    "qpoases",
-    "qpswift",
-    "quadprog",
-    "scs",
-    "sip",
-]
+#: The backends ``pip install '.[test]'`` brings: osqp (a dependency of rmp-pin), and daqp,
+#: clarabel and proxsuite's proxqp (the test extra).
+TEST_EXTRA_BACKENDS = ("clarabel", "daqp", "osqp", "proxqp")
 
 
-@pytest.mark.parametrize("solver", BACKENDS)
+def test_every_backend_the_test_extra_installs_is_available_to_qpsolvers() -> None:
+    # The backend test below runs once per installed backend (the others are listed in
+    # pytest's header): without this check a backend lost from the extra would go untested.
+    missing = sorted(set(TEST_EXTRA_BACKENDS) - set(qpsolvers.available_solvers))
+    assert missing == [], f"not installed: {missing}; pip install '.[test]'"
+
+
+@pytest.mark.parametrize("solver", sorted(qpsolvers.available_solvers))
 def test_every_installed_backend_gives_the_same_solution_on_a_saturated_reference_problem(
     solver: str, rolling_deck: DeckMotion
 ) -> None:
-    if solver not in qpsolvers.available_solvers:
-        pytest.skip(f"{solver} is not installed (pip install qpsolvers[{solver}])")
     reference = _reference_solution(rolling_deck)
     formulation, obs = _saturated_problem(rolling_deck)
     qp = formulation.build(obs)

@@ -1,7 +1,8 @@
 """The trial scene, its offline HTML, and its PNG and MP4 from real headless Chromium.
 
-The Chromium and ffmpeg tests skip when the programs are missing (CI installs both with
-``apt-get install -y chromium ffmpeg``); the rest needs nothing but Python.
+The Chromium and ffmpeg tests skip when the programs are missing on a developer's machine
+and fail under ``CI=true`` (``.ci/run`` installs both with ``apt-get install -y chromium
+ffmpeg``; see ``require_tool`` in ``tests/conftest.py``); the rest needs nothing but Python.
 """
 
 from __future__ import annotations
@@ -10,7 +11,6 @@ import base64
 import io
 import json
 import re
-import shutil
 import subprocess
 from pathlib import Path
 
@@ -38,15 +38,8 @@ from validation.render.scene import (
 )
 from validation.render.scene_camera import SceneCamera
 
-HAS_CHROMIUM = shutil.which("chromium") is not None
-HAS_FFMPEG = shutil.which("ffmpeg") is not None and shutil.which("ffprobe") is not None
-needs_chromium = pytest.mark.skipif(
-    not HAS_CHROMIUM, reason="chromium not installed: apt-get install -y chromium ffmpeg"
-)
-needs_ffmpeg = pytest.mark.skipif(
-    not (HAS_CHROMIUM and HAS_FFMPEG),
-    reason="chromium or ffmpeg not installed: apt-get install -y chromium ffmpeg",
-)
+needs_chromium = pytest.mark.usefixtures("chromium")
+needs_ffmpeg = pytest.mark.usefixtures("ffmpeg")
 
 FPS = 10.0
 DECK_RGB = (140, 145, 153)  # the URDF's deck material 0.55 0.57 0.60, in 8 bits
