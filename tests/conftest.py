@@ -1,10 +1,11 @@
-"""Shared fixtures: the default model, decks that stand still or move in six DOF, states;
-the programs some tests need (Chromium, ffmpeg), which CI must have.
+"""Shared fixtures: the default model, decks that stand still or move in six DOF, states,
+a saved trial folder; the programs some tests need (Chromium, ffmpeg), which CI must have.
 """
 
 from __future__ import annotations
 
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,9 +13,11 @@ import qpsolvers
 from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
+from controllers.joint_pd import JointPdController
 from rmp_pin.motion.deck_motion import DeckMotion
 from rmp_pin.motion.ship_motion import RegularWaveShipMotion, still_ship
 from rmp_pin.person.model import Q_ANKLE, Q_HIP, Q_MASSES, RmpModel
+from rmp_pin.simulation import simulate
 from validation.render.headless_browser import CHROMIUM_NAMES, MissingToolError, find_program
 
 #: A deck that rolls, pitches, yaws, surges, sways and heaves at once, harder and faster
@@ -61,6 +64,14 @@ def tilted_state() -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     q.setflags(write=False)
     v.setflags(write=False)
     return q, v
+
+
+@pytest.fixture
+def trial_folder(tmp_path: Path) -> Path:
+    """A folder written by ``Trial.save`` (Parquet): 0.5 s of a PD hold on a rolling deck."""
+    deck = DeckMotion.from_stance_deg(RegularWaveShipMotion(), 90.0)
+    trial = simulate(deck, JointPdController(), duration_s=0.5)
+    return trial.save(tmp_path / "trial")
 
 
 # --- Programs the rendering tests run ---------------------------------------------------
