@@ -4,13 +4,12 @@ a saved trial folder; the programs some tests need (Chromium, ffmpeg), which CI 
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import numpy as np
 import pytest
-import qpsolvers
 from numpy.typing import NDArray
+from required_programs import qp_backends_report, require_tool
 from scipy.spatial.transform import Rotation
 
 from controllers.joint_pd import JointPdController
@@ -18,7 +17,6 @@ from rmp_pin.motion.deck_motion import DeckMotion
 from rmp_pin.motion.ship_motion import RegularWaveShipMotion, still_ship
 from rmp_pin.person.model import Q_ANKLE, Q_HIP, Q_MASSES, RmpModel
 from rmp_pin.simulation import simulate
-from validation.render.headless_browser import CHROMIUM_NAMES, MissingToolError, find_program
 
 #: A deck that rolls, pitches, yaws, surges, sways and heaves at once, harder and faster
 #: than the built-in regular sea so that the deck's velocity terms are large.
@@ -74,36 +72,7 @@ def trial_folder(tmp_path: Path) -> Path:
     return trial.save(tmp_path / "trial")
 
 
-# --- Programs the rendering tests run ---------------------------------------------------
-
-#: Values of the ``CI`` environment variable that mean "running in CI" (CI services set
-#: ``CI=true``); there a missing program fails the tests that need it instead of skipping.
-CI_VALUES = ("true", "1", "yes")
-
-
-def in_ci() -> bool:
-    """Whether the tests run in CI (``CI=true`` in the environment)."""
-    return os.environ.get("CI", "").strip().lower() in CI_VALUES
-
-
-def require_tool(program: str) -> str:
-    """The path of ``program``; skip the calling test if it is missing, fail it under CI.
-
-    On a developer's machine a missing program skips the test with the reason (shown by
-    pytest's ``-ra``); with ``CI=true`` it fails the test, so that CI cannot go green with
-    the headless-browser and recording code untested. Chromium is found under any of the
-    names :class:`~validation.render.headless_browser.HeadlessBrowser` accepts.
-
-    Args:
-        program: "chromium", "ffmpeg", "ffprobe", ...
-    """
-    names = CHROMIUM_NAMES if program == "chromium" else (program,)
-    try:
-        return find_program(names)
-    except MissingToolError as missing:
-        if in_ci():
-            pytest.fail(f"CI=true, and a program this test needs is missing: {missing}")
-        pytest.skip(str(missing))
+# --- What the machine provides (tests/required_programs.py) ------------------------------
 
 
 @pytest.fixture
@@ -119,27 +88,6 @@ def ffmpeg(chromium: str) -> str:
     return require_tool("ffmpeg")
 
 
-# --- qpsolvers backends -----------------------------------------------------------------
-
-
-def uninstalled_qp_backends() -> list[str]:
-    """The backends qpsolvers supports that are not installed here.
-
-    qpsolvers declares ``<name>_solve_problem`` for every backend it supports (``None``
-    when the backend does not import) and lists the importable ones in ``available_solvers``.
-    """
-    supported = {
-        name.removesuffix("_solve_problem")
-        for name in vars(qpsolvers.solvers)
-        if name.endswith("_solve_problem")
-    }
-    return sorted(supported - set(qpsolvers.available_solvers))
-
-
 def pytest_report_header() -> str:
-    """One line naming the qpsolvers backends whose tests are not run (not installed)."""
-    return (
-        f"qpsolvers backends tested: {', '.join(sorted(qpsolvers.available_solvers))}; "
-        f"not installed, not tested: {', '.join(uninstalled_qp_backends()) or 'none'} "
-        "(pip install qpsolvers[<name>])"
-    )
+    """The qpsolvers backends whose tests are not run, in one line."""
+    return qp_backends_report()

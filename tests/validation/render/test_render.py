@@ -1,8 +1,8 @@
 """The trial scene, its offline HTML, and its PNG and MP4 from real headless Chromium.
 
 The Chromium and ffmpeg tests skip when the programs are missing on a developer's machine
-and fail under ``CI=true`` (``.ci/run`` installs both with ``apt-get install -y chromium
-ffmpeg``; see ``require_tool`` in ``tests/conftest.py``); the rest needs nothing but Python.
+and fail under ``CI=true`` (``require_tool`` in ``tests/required_programs.py``; ``.ci/run``
+installs both with ``apt-get install -y chromium ffmpeg``); the rest needs only Python.
 """
 
 from __future__ import annotations

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 import qpsolvers
-from conftest import pytest_report_header, require_tool, uninstalled_qp_backends
+from required_programs import qp_backends_report, require_tool, uninstalled_qp_backends
 
 MISSING = "rmp-pin-no-such-program"
 ROOT = Path(__file__).resolve().parent.parent
@@ -55,7 +55,7 @@ def test_a_program_on_path_is_returned_under_ci(
 
 
 def test_the_report_header_is_one_line_splitting_qpsolvers_backends_into_tested_and_not() -> None:
-    header = pytest_report_header()
+    header = qp_backends_report()
     assert "\n" not in header
     tested, untested = header.removeprefix("qpsolvers backends tested: ").split(
         "; not installed, not tested: "
