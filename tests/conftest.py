@@ -1,15 +1,22 @@
-"""Shared fixtures: the default model, decks that stand still or move in six DOF, states."""
+"""Shared fixtures: the default model, decks that stand still or move in six DOF, states,
+a saved trial folder; the programs some tests need (Chromium, ffmpeg), which CI must have.
+"""
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import numpy as np
 import pytest
 from numpy.typing import NDArray
+from required_programs import qp_backends_report, require_tool
 from scipy.spatial.transform import Rotation
 
+from controllers.joint_pd import JointPdController
 from rmp_pin.motion.deck_motion import DeckMotion
 from rmp_pin.motion.ship_motion import RegularWaveShipMotion, still_ship
 from rmp_pin.person.model import Q_ANKLE, Q_HIP, Q_MASSES, RmpModel
+from rmp_pin.simulation import simulate
 
 #: A deck that rolls, pitches, yaws, surges, sways and heaves at once, harder and faster
 #: than the built-in regular sea so that the deck's velocity terms are large.
@@ -55,3 +62,32 @@ def tilted_state() -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     q.setflags(write=False)
     v.setflags(write=False)
     return q, v
+
+
+@pytest.fixture
+def trial_folder(tmp_path: Path) -> Path:
+    """A folder written by ``Trial.save`` (Parquet): 0.5 s of a PD hold on a rolling deck."""
+    deck = DeckMotion.from_stance_deg(RegularWaveShipMotion(), 90.0)
+    trial = simulate(deck, JointPdController(), duration_s=0.5)
+    return trial.save(tmp_path / "trial")
+
+
+# --- What the machine provides (tests/required_programs.py) ------------------------------
+
+
+@pytest.fixture
+def chromium() -> str:
+    """The Chromium program (skips the test without it; fails it under ``CI=true``)."""
+    return require_tool("chromium")
+
+
+@pytest.fixture
+def ffmpeg(chromium: str) -> str:
+    """The ffmpeg program, with ffprobe and Chromium (as :func:`chromium` when missing)."""
+    require_tool("ffprobe")
+    return require_tool("ffmpeg")
+
+
+def pytest_report_header() -> str:
+    """The qpsolvers backends whose tests are not run, in one line."""
+    return qp_backends_report()
