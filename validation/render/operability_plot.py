@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -21,8 +22,14 @@ import pandas as pd
 from rmp_pin.atomic import atomic_path
 from rmp_pin.exceptions import InputDataError, ParameterError
 
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
 DEFAULT_CRITERION_MII_PER_MINUTE = 1.0
 """Default operability criterion [MII/min]."""
+
+SAVE_DPI = 120
+"""Resolution of the saved PNG [dots per inch]."""
 
 _LINE_STYLES = ("-", "--", ":", "-.")
 _RATE_TICKS = (0.1, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0)
@@ -51,6 +58,31 @@ def plot_operability(
 
     Returns:
         The path written.
+    """
+    from matplotlib import pyplot as plt
+
+    fig = operability_figure(
+        table, criterion_mii_per_minute=criterion_mii_per_minute, title=title
+    )
+    target = Path(path)
+    try:
+        with atomic_path(target) as tmp:
+            fig.savefig(tmp, format="png", dpi=SAVE_DPI)
+    finally:
+        plt.close(fig)
+    return target
+
+
+def operability_figure(
+    table: pd.DataFrame,
+    *,
+    criterion_mii_per_minute: float = DEFAULT_CRITERION_MII_PER_MINUTE,
+    title: str | None = None,
+) -> Figure:
+    """The operability polar plot of a sweep table as a matplotlib figure (Agg backend).
+
+    Arguments as :func:`plot_operability`; the caller closes the figure
+    (``matplotlib.pyplot.close``).
     """
     if not (criterion_mii_per_minute > 0.0 and np.isfinite(criterion_mii_per_minute)):
         raise ParameterError(
@@ -128,14 +160,11 @@ def plot_operability(
     fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=8)
     durations = sorted(table["duration_s"].unique()) if "duration_s" in table else []
     runs = f", {', '.join(f'{d:g}' for d in durations)}-s runs" if durations else ""
-    fig.suptitle(title or f"MII per minute against wave heading (log radius{runs})")
+    # On two lines: in one line it is wider than a single 5-inch panel's canvas.
+    fig.suptitle(title or f"MII per minute against wave heading\n(log radius{runs})")
     rows_of_legend = -(-len(labels) // ncol)
     fig.subplots_adjust(top=0.80, bottom=0.06 + 0.035 * rows_of_legend)
-    target = Path(path)
-    with atomic_path(target) as tmp:
-        fig.savefig(tmp, format="png", dpi=120)
-    plt.close(fig)
-    return target
+    return fig
 
 
-__all__ = ["DEFAULT_CRITERION_MII_PER_MINUTE", "plot_operability"]
+__all__ = ["DEFAULT_CRITERION_MII_PER_MINUTE", "operability_figure", "plot_operability"]
