@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 import pandas as pd
 import pytest
 
 from rmp_pin.balance import distance_outside_m
+from rmp_pin.controller import Command, Controller
 from rmp_pin.exceptions import ParameterError
 from rmp_pin.motion.deck_motion import DeckMotion
 from rmp_pin.motion.ship_motion import RegularWaveShipMotion
@@ -17,6 +19,7 @@ from validation.cli.main import main
 from validation.studies.compare import (
     MATCH_COLUMNS,
     SUMMARY_COLUMNS,
+    _TimedController,
     compare_controllers,
     match_events,
 )
@@ -49,6 +52,29 @@ def test_cop_outside_is_zero_inside_and_the_distance_to_the_rectangle_outside() 
     np.testing.assert_allclose(distance_outside_m(support, x, y), [0.0, 0.05, 0.0, 0.05])
 
 
+class SleepingController(Controller):
+    """A controller whose every step takes at least 2 ms."""
+
+    name = "sleeping"
+
+    def reset(self) -> None:
+        pass
+
+    def step(self, observation, dt):
+        time.sleep(0.002)
+        return Command(np.zeros(9))
+
+
+def test_the_step_timer_records_each_step_in_microseconds() -> None:
+    timed = _TimedController(SleepingController())
+    for _ in range(5):
+        timed.step(None, 0.01)
+    assert len(timed.step_us) == 5
+    # time.sleep waits at least its argument: 2000 µs; far less than 0.2 s even on a busy
+    # machine (a timer in seconds or nanoseconds would be off by a factor of 1000).
+    assert all(2000.0 <= us < 200_000.0 for us in timed.step_us)
+
+
 @pytest.fixture(scope="module")
 def regular_deck() -> DeckMotion:
     return DeckMotion.from_stance_deg(RegularWaveShipMotion(), 0.0)
@@ -57,7 +83,9 @@ def regular_deck() -> DeckMotion:
 def test_comparing_vmc_and_qp_gives_one_row_each_with_the_documented_schema(
     regular_deck: DeckMotion,
 ) -> None:
+    started = time.perf_counter()
     result = compare_controllers(regular_deck, ("vmc", "qp"), duration_s=3.0)
+    wall_time_s = time.perf_counter() - started
     summaries = result.summaries
     assert list(summaries.columns) == list(SUMMARY_COLUMNS)
     assert {c: str(t) for c, t in summaries.dtypes.items()} == SUMMARY_COLUMNS
@@ -65,7 +93,9 @@ def test_comparing_vmc_and_qp_gives_one_row_each_with_the_documented_schema(
     assert list(result.matched_events.columns) == list(MATCH_COLUMNS)
     qp = summaries.set_index("controller").loc["qp"]
     assert qp["max_cop_outside_m"] <= 1e-6  # hard constraint, gentle deck: no fallback
-    assert qp["us_per_step"] > 0.0
+    # 3 s at 100 Hz: 300 steps, timed inside the trials this call ran, so their total is
+    # part of its wall time; a QP solve from Python takes more than a microsecond.
+    assert 1.0 < qp["us_per_step"] and 300 * qp["us_per_step"] * 1e-6 < wall_time_s
     assert qp["rms_tau_leg_n"] == pytest.approx(78 * 9.81, rel=0.05)  # carries the body
     assert set(result.trials) == {"vmc", "qp"}
 
