@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -43,8 +44,94 @@ def test_the_default_urdf_file_is_identical_to_the_generator_output():
     assert default_urdf_path().read_text(encoding="utf-8") == generate_urdf()
 
 
-def test_the_generator_is_deterministic_and_depends_on_the_parameters():
-    assert generate_urdf(OTHER_PARAMETERS) == generate_urdf(OTHER_PARAMETERS)
+@functools.cache
+def other_model() -> RmpModel:
+    return RmpModel(OTHER_PARAMETERS)
+
+
+def mass_positions_by_hand(urdf: str, q_by_joint: dict[str, float]) -> dict[str, tuple]:
+    """Each point mass's (mass [kg], position in the foot frame [m]) from the URDF's XML.
+
+    A second forward kinematics, independent of Pinocchio: every joint's origin (xyz, no
+    rpy in this URDF) then its motion about or along its axis, a mimic joint following
+    ``multiplier · q + offset``, from the foot link down.
+    """
+    root = ET.fromstring(urdf)
+    joints = {j.find("child").get("link"): j for j in root.findall("joint")}
+    masses = {
+        link.get("name"): float(link.find("inertial/mass").get("value"))
+        for link in root.iter("link")
+        if link.find("inertial") is not None
+    }
+
+    def placement(link: str) -> tuple[Rotation, np.ndarray]:
+        if link == "foot":
+            return Rotation.identity(), np.zeros(3)
+        joint = joints[link]
+        rotation, position = placement(joint.find("parent").get("link"))
+        origin = joint.find("origin")
+        assert origin.get("rpy") == "0 0 0"
+        position = position + rotation.apply([float(x) for x in origin.get("xyz").split()])
+        mimic = joint.find("mimic")
+        q = q_by_joint.get(joint.get("name"), 0.0)
+        if mimic is not None:
+            q = float(mimic.get("multiplier")) * q_by_joint[mimic.get("joint")] + float(
+                mimic.get("offset")
+            )
+        axis = np.array([float(x) for x in joint.find("axis").get("xyz").split()])
+        if joint.get("type") == "prismatic":
+            return rotation, position + rotation.apply(q * axis)
+        return rotation * Rotation.from_rotvec(q * axis), position
+
+    return {name: (mass, placement(name)[1]) for name, mass in masses.items()}
+
+
+def test_the_urdf_of_other_parameters_carries_their_mass_with_its_com_at_their_height():
+    p = OTHER_PARAMETERS
+    leg = p.com_height_m - p.ankle_height_m  # 0.87 m above a 0.08-m ankle
+    q = {"leg": leg, "mass_x": 0.2, "mass_y": 0.3, "mass_z": 0.5}
+    masses = mass_positions_by_hand(generate_urdf(p), q)
+    total = sum(mass for mass, _ in masses.values())
+    com = sum(mass * position for mass, position in masses.values()) / total
+    assert total == pytest.approx(63.0)
+    np.testing.assert_allclose(com, [0.0, 0.0, 0.95], atol=1e-12)
+    # The pairs stand at ±distance from the hip: mass_y 0.3 m to the left of it.
+    np.testing.assert_allclose(masses["mass_y"][1], [0.0, 0.3, 0.95], atol=1e-12)
+    np.testing.assert_allclose(masses["mass_z_mirror"][1], [0.0, 0.0, 0.45], atol=1e-12)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    angles=st.lists(st.floats(-0.6, 0.6), min_size=5, max_size=5),
+    distances=st.lists(st.floats(-0.1, 0.9), min_size=3, max_size=3),
+    leg=st.floats(0.5, 1.2),
+)
+def test_the_model_com_is_the_mass_weighted_mean_of_the_urdf_masses_in_any_posture(
+    angles, distances, leg
+):
+    p = OTHER_PARAMETERS
+    roll, pitch, hx, hy, hz = angles
+    q_by_joint = {
+        "ankle_roll": roll,
+        "ankle_pitch": pitch,
+        "leg": leg,
+        "hip_x": hx,
+        "hip_y": hy,
+        "hip_z": hz,
+        **dict(zip(("mass_x", "mass_y", "mass_z"), distances, strict=True)),
+    }
+    masses = mass_positions_by_hand(generate_urdf(p), q_by_joint)
+    total = sum(mass for mass, _ in masses.values())
+    by_hand = sum(mass * position for mass, position in masses.values()) / total
+    rmp = other_model()
+    hip = Rotation.from_euler("XYZ", [hx, hy, hz]).as_quat()
+    q_person = np.concatenate([[roll, pitch, leg], hip, distances])
+    com = com_in_foot(rmp, q_person, np.zeros(9))
+    np.testing.assert_allclose(com.position_com_in_foot, by_hand, atol=1e-12)
+    assert rmp.total_mass_kg == pytest.approx(total)
+
+
+def test_the_generator_output_depends_on_the_parameters():
     assert generate_urdf(OTHER_PARAMETERS) != generate_urdf()
 
 
@@ -184,7 +271,7 @@ def test_the_ip_configuration_is_the_same_model_with_every_mass_at_the_hip(rmp):
     assert ip.parameters.is_inverted_pendulum and not rmp.parameters.is_inverted_pendulum
     assert list(ip.model.names) == list(rmp.model.names)
     assert (ip.model.nq, ip.model.nv) == (rmp.model.nq, rmp.model.nv)
-    assert ip.total_mass_kg == rmp.total_mass_kg
+    assert ip.total_mass_kg == pytest.approx(78.0)  # every mass kept, only moved
     q = ip.neutral_person_configuration()
     np.testing.assert_array_equal(q[Q_MASSES], 0.0)
     pin.framesForwardKinematics(ip.model, ip.data, np.concatenate([[0, 0, 0, 0, 0, 0, 1.0], q]))
