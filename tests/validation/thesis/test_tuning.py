@@ -1,8 +1,9 @@
 """Gain tuning (thesis §5.2): the search on known objectives, the score, the split, recovery.
 
-The recovery tests simulate: "observed" MIIs are the simulator's own at a known COP gain
-``g*``, and tuning from the thesis's 0.78 must find a gain that reproduces them (F1 = 1)
-within the range of gains that the data can tell apart from ``g*``.
+Every expected value has a reason given beside it: a known maximum, an F1 computed by hand,
+a property of the split, or a gain recovered from synthetic observations made with it (a
+stub predictor whose F1 is unimodal in the gain, and the simulator itself, whose own
+predictions at a gain agree with themselves exactly).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+import validation.thesis.tuning as tuning
 from rmp_pin.exceptions import ParameterError
 from rmp_pin.motion.deck_motion import DeckMotion
 from rmp_pin.motion.ship_motion import RegularWaveShipMotion
@@ -137,6 +139,16 @@ def test_score_is_zero_for_a_silent_model_and_one_when_nothing_happens():
     assert agreement_score(counts(0, 0, 0, 0)) == 1.0
 
 
+def test_evaluate_scores_hand_made_predictions_against_hand_made_observations(monkeypatch):
+    # Observed 10, 50, 52 s; predicted 12, 30, 51 s; window 5 s. 10 is confirmed by 12,
+    # 50 and 52 by 51: Cor 3 of 3 (recall 1); 30 agrees with nothing: FP 1, precision 2/3.
+    # F1 = 2 (2/3) 1 / (2/3 + 1) = 0.8.
+    install_predictor(monkeypatch, lambda trial, gain: [12.0, 30.0, 51.0])
+    scored = evaluate(0.78, [trial("a", times=(10.0, 50.0, 52.0))]).loc["Total"]
+    assert (scored["ident"], scored["pred"], scored["cor"], scored["fp"]) == (3, 3, 3, 1)
+    assert scored["f1"] == pytest.approx(0.8)
+
+
 def test_score_stays_at_most_one_when_one_prediction_confirms_several_observations():
     # 2 Cor / (Ident + Pred) would give 6 / 4 here.
     assert agreement_score(counts(3, 1, 3, 0)) == 1.0
@@ -180,12 +192,27 @@ def test_split_is_deterministic_disjoint_and_complete():
     assert len(splits) > 1  # the seed matters
 
 
-def test_split_keeps_every_trial_of_a_participant_on_one_side():
-    trials = [trial(f"{p}-{r}", group=p) for p in ("Q1", "Q2", "Q3", "D2") for r in range(3)]
-    for seed in range(5):
-        train, test = train_test_split(trials, test_fraction=0.5, seed=seed)
-        assert {t.group for t in train}.isdisjoint(t.group for t in test)
-        assert len(test) == 6
+@settings(max_examples=50, deadline=None)
+@given(
+    trials_per_group=st.lists(st.integers(1, 4), min_size=2, max_size=8),
+    test_fraction=st.floats(0.05, 0.95),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_split_never_splits_a_group_and_holds_out_the_rounded_share_of_groups(
+    trials_per_group, test_fraction, seed
+):
+    trials = [
+        trial(f"g{g}-{r}", group=f"g{g}")
+        for g, count in enumerate(trials_per_group)
+        for r in range(count)
+    ]
+    train, test = train_test_split(trials, test_fraction=test_fraction, seed=seed)
+    assert {t.group for t in train}.isdisjoint(t.group for t in test)
+    n_groups = len(trials_per_group)
+    n_test = min(max(round(test_fraction * n_groups), 1), n_groups - 1)  # the docstring's
+    assert len({t.group for t in test}) == n_test
+    assert [t.trial_id for t in train] == [t.trial_id for t in trials if t in train]
+    assert (train, test) == train_test_split(trials, test_fraction=test_fraction, seed=seed)
 
 
 def test_split_refuses_one_group_and_a_fraction_outside_zero_one():
@@ -203,69 +230,91 @@ def test_evaluate_refuses_duplicate_trial_ids():
 
 
 def test_evaluate_in_worker_processes_gives_the_same_table_as_in_this_one():
-    trials = [trial("a", times=(1.4, 2.5)), trial("b", times=(7.0,))]
+    # Observed = the simulator's own predictions at the gain evaluated: each prediction
+    # agrees with itself, so every row has F1 = 1 and # Cor = # Ident = # Pred.
+    trials = [observed_at(0.78, "a", STILL_ROLL, 10.0), trial("b", times=(7.0,))]
+    assert trials[0].observed_mii_times_s  # the strong regular deck makes the RMP lunge
     serial = evaluate(0.78, trials)
     pd.testing.assert_frame_equal(evaluate(0.78, trials, workers=2), serial)
     assert list(serial.index) == ["a", "b", "Total"]
-    assert serial.loc["a", "cor"] == 2  # the regular deck at 90° makes the RMP lunge twice
+    a = serial.loc["a"]
+    assert a["f1"] == 1.0
+    assert a["cor"] == a["ident"] == a["pred"] == len(trials[0].observed_mii_times_s)
 
 
 # --- recovery of a known gain -----------------------------------------------------------
 
 
-def regular_sea(scale: float) -> DeckMotion:
-    """The strong regular deck at ``scale`` times its amplitudes, the person facing port.
+def install_predictor(monkeypatch, predict):
+    """Replace the simulator in :func:`evaluate` by ``predict(trial, gain) -> times``."""
+    monkeypatch.setattr(
+        tuning, "predict_mii_times", lambda trial, gain, *args: np.asarray(predict(trial, gain))
+    )
 
-    At 0.6-0.7 of these amplitudes the RMP is near its balance limit, so the COP gain
-    decides whether some wave crests cause an MII (measured when writing these tests).
-    """
-    base = STRONG_REGULAR
-    ship = RegularWaveShipMotion(amplitude=tuple(scale * a for a in base.amplitude))
-    return DeckMotion.from_stance_deg(ship, 90.0)
+
+#: Stub waves: crest k at 20 + 20 k s with "severity" a_k = 0.01 · 1.02^k, up to 100 (the
+#: tuning bounds). 20 s apart, wider than twice the 5-s window, so a prediction can only
+#: agree with an observation at its own crest.
+CREST_RATIO = 1.02
+SEVERITIES = 0.01 * CREST_RATIO ** np.arange(int(math.log(1e4) / math.log(CREST_RATIO)) + 1)
+CREST_TIMES_S = 20.0 + 20.0 * np.arange(SEVERITIES.size)
+
+
+def stub_mii_times(gain: float) -> np.ndarray:
+    """An MII at every crest more severe than the gain handles: fewer as the gain grows."""
+    return CREST_TIMES_S[SEVERITIES > gain]
+
+
+def test_the_stub_score_is_one_only_between_the_crests_around_the_true_gain(monkeypatch):
+    install_predictor(monkeypatch, lambda trial, gain: stub_mii_times(gain))
+    observed = trial("waves", times=stub_mii_times(1.5))
+    inside, below, above = 1.5 * 1.005, 1.5 / CREST_RATIO**1.5, 1.5 * CREST_RATIO**1.5
+    assert evaluate(inside, [observed]).loc["Total", "f1"] == 1.0
+    assert evaluate(below, [observed]).loc["Total", "fp"] >= 1  # a crest too many
+    assert evaluate(above, [observed]).loc["Total", "fn"] >= 1  # a crest too few
+
+
+@settings(max_examples=25, deadline=None)
+@given(log_true_gain=st.floats(math.log(0.05), math.log(20.0)))
+def test_tuning_recovers_the_gain_that_made_the_observations_to_the_search_resolution(
+    log_true_gain,
+):
+    # F1 counts crests: it is unimodal in the gain and changes at every crest severity, a
+    # ratio 1.02 apart, finer than any step of the search (the last is 2^(1/16) = 1.044).
+    # So at each level's end the best gain g has a lower score at g · r^±1 only if the true
+    # gain g* lies in (g / r, g · r): the search's resolution ratio bounds the recovery.
+    true_gain = math.exp(log_true_gain)
+    with pytest.MonkeyPatch.context() as patch:
+        install_predictor(patch, lambda trial, gain: stub_mii_times(gain))
+        observed = trial("waves", times=stub_mii_times(true_gain))
+        result = tune_gain([observed], start=THESIS_COP_GAIN, max_evaluations=60)
+    assert result.converged
+    r = result.resolution_ratio
+    assert CREST_RATIO < r <= 1.05
+    assert true_gain / r < result.best_gain < true_gain * r
+    assert list(result.evaluations.columns) == list(TUNING_COLUMNS)
+    assert result.evaluations.loc[0, "gain"] == THESIS_COP_GAIN
+
+
+def test_tuning_the_simulator_from_the_gain_of_its_own_observations_keeps_that_gain():
+    # Observed = the simulated MIIs at g* = 1.5 on a strong deck near the RMP's limit. At
+    # g* the predictions are the observations (F1 = 1, the maximum); the search moves only
+    # on a strict improvement, so neither 2 g* nor g* / 2 can replace the start.
+    true_gain = 1.5
+    ship = RegularWaveShipMotion(amplitude=tuple(0.7 * a for a in STRONG_REGULAR.amplitude))
+    observed = observed_at(true_gain, "regular-0.7", DeckMotion.from_stance_deg(ship, 90.0), 25.0)
+    assert observed.observed_mii_times_s  # a deck on which the gain can matter
+
+    result = tune_gain([observed], start=true_gain, min_ratio=2.0)
+
+    assert (result.best_gain, result.best_score) == (true_gain, 1.0)
+    np.testing.assert_allclose(result.evaluations["gain"], [1.5, 3.0, 0.75])
 
 
 def observed_at(true_gain: float, trial_id: str, deck: DeckMotion, duration_s: float):
     blank = TuningTrial(trial_id, deck, duration_s=duration_s)
     times = predict_mii_times(blank, true_gain)
     return TuningTrial(trial_id, deck, tuple(times), duration_s=duration_s)
-
-
-def test_tuning_recovers_a_gain_above_the_thesis_start():
-    # At 0.7 x the regular sea over 25 s, with g* = 1.5 the RMP lunges at 12.4 s and 21.2 s.
-    # Gains below about 1.3 add an MII near 3 s (a false positive); gains above about 2.2
-    # lose the one near 12 s (a false negative). So F1 = 1 on about (1.3, 2.2): the data
-    # identify g* = 1.5 to within a factor 1.5, and no better.
-    true_gain = 1.5
-    observed = observed_at(true_gain, "regular-0.7", regular_sea(0.7), 25.0)
-    assert len(observed.observed_mii_times_s) == 2
-    at_start = evaluate(THESIS_COP_GAIN, [observed]).loc["Total"]
-    assert at_start["fp"] >= 1  # the start is wrong, and the score can tell
-
-    result = tune_gain([observed], start=THESIS_COP_GAIN)
-
-    assert result.converged
-    assert result.best_score == 1.0
-    assert evaluate(true_gain, [observed]).loc["Total", "f1"] == 1.0
-    assert true_gain / 1.5 < result.best_gain < true_gain * 1.5
-    assert list(result.evaluations.columns) == list(TUNING_COLUMNS)
-    assert result.evaluations.loc[0, "gain"] == THESIS_COP_GAIN
-    assert result.evaluations.loc[0, "score"] < 1.0
-
-
-def test_tuning_recovers_a_gain_below_the_thesis_start():
-    # At 0.6 x the regular sea over 35 s, with g* = 0.4 the RMP lunges once, at 31.1 s;
-    # gains above about 0.65 keep it balanced throughout (a false negative, F1 = 0) and
-    # every gain down to 0.1 (measured) still predicts that one MII. The data identify an
-    # upper bound only: the tuned gain must lie below 0.65 = 1.6 g*.
-    true_gain = 0.4
-    observed = observed_at(true_gain, "regular-0.6", regular_sea(0.6), 35.0)
-    assert len(observed.observed_mii_times_s) == 1
-
-    result = tune_gain([observed], start=THESIS_COP_GAIN)
-
-    assert result.best_score == 1.0
-    assert result.evaluations.loc[0, "score"] == 0.0
-    assert result.best_gain < 1.6 * true_gain
 
 
 # --- the command line -------------------------------------------------------------------
