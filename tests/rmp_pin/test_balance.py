@@ -22,11 +22,15 @@ def rot_x(angle_rad: float) -> np.ndarray:
     return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
-def deck_state(rotation=np.eye(3), velocity=np.zeros(6), acceleration=np.zeros(6)) -> DeckState:
+def deck_state(rotation=None, velocity=None, acceleration=None) -> DeckState:
+    """A foot frame at the world origin with the given rotation, twist and its derivative."""
     return DeckState(
-        0.0, np.zeros(3), np.asarray(rotation, float), np.asarray(velocity, float),
-        np.asarray(acceleration, float),
-    )  # fmt: skip
+        0.0,
+        np.zeros(3),
+        np.eye(3) if rotation is None else np.asarray(rotation, float),
+        np.zeros(6) if velocity is None else np.asarray(velocity, float),
+        np.zeros(6) if acceleration is None else np.asarray(acceleration, float),
+    )
 
 
 def gravity_of(state: DeckState, g: float = G) -> np.ndarray:

@@ -61,9 +61,7 @@ def plot_operability(
     """
     from matplotlib import pyplot as plt
 
-    fig = operability_figure(
-        table, criterion_mii_per_minute=criterion_mii_per_minute, title=title
-    )
+    fig = operability_figure(table, criterion_mii_per_minute=criterion_mii_per_minute, title=title)
     target = Path(path)
     try:
         with atomic_path(target) as tmp:

@@ -18,8 +18,8 @@ SEAS_M = (3.0, 5.0)
 
 def sweep_table(headings_deg, stances_deg) -> pd.DataFrame:
     """A sweep table whose rates are all different: 0.4, 1.1, 1.8, ... MII per minute."""
-    keys = itertools.product(MODELS, SEAS_M, stances_deg, headings_deg)
-    rates = itertools.count(0.4, 0.7)
+    keys = list(itertools.product(MODELS, SEAS_M, stances_deg, headings_deg))
+    rates = 0.4 + 0.7 * np.arange(len(keys))
     return pd.DataFrame(
         [
             {
@@ -30,7 +30,7 @@ def sweep_table(headings_deg, stances_deg) -> pd.DataFrame:
                 "mii_per_minute": rate,
                 "duration_s": 60.0,
             }
-            for (model, hs, stance, heading), rate in zip(keys, rates)
+            for (model, hs, stance, heading), rate in zip(keys, rates, strict=True)
         ]
     )
 
