@@ -29,6 +29,7 @@ import qpsolvers
 from controllers.joint_pd import JointPdController
 from controllers.qp.osqp_workspace import OsqpWorkspace
 from controllers.qp.qp_controller import QpBalanceController, solver_settings
+from controllers.qp.qp_settings import QpSettings
 from rmp_pin.controller import Command, Controller, Observation
 from rmp_pin.mii import StrategySwitchDetector
 from rmp_pin.motion.deck_motion import DeckMotion
@@ -44,7 +45,7 @@ def make_controller(route: str) -> QpBalanceController:
     """The controller of a route: ``osqp-workspace`` or a qpsolvers backend's name."""
     if route == DEFAULT_ROUTE:
         return QpBalanceController()
-    return QpBalanceController(solver=route, osqp_workspace=False)
+    return QpBalanceController(settings=QpSettings(solver=route, osqp_workspace=False))
 
 
 def routes() -> list[str]:

@@ -4,6 +4,9 @@ It is the simplest controller that keeps the RMP standing on a gently moving dec
 one ``rmp-pin simulate --controller pd`` runs. It knows nothing of the capture point; the
 ICP/VMC controllers of :mod:`controllers.vmc.ankle_strategy` and :mod:`controllers.vmc.ankle_hip`
 do. Gravity on the leg is compensated with ``f = m g_n`` (thesis §4.3.2).
+
+Its set-up (:func:`pd_setup`, ``--controller pd``) pairs it with a
+:class:`~rmp_pin.mii.FallDetector` on every model: falls only, no MIIs.
 """
 
 from __future__ import annotations
@@ -12,9 +15,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from controllers.setup import MODEL_NAMES, Setup, lock_if_planar
 from rmp_pin.controller import Command, Controller, Observation
 from rmp_pin.exceptions import ParameterError
+from rmp_pin.mii import FallDetector
 from rmp_pin.person.model import Q_ANKLE, Q_HIP, Q_LEG, Q_MASSES, V_ANKLE, V_HIP, V_LEG, V_MASSES
+from rmp_pin.person.parameters import RmpParameters
 
 
 @dataclass(frozen=True)
@@ -87,3 +93,12 @@ class JointPdController(Controller):
     def describe(self) -> dict[str, object]:
         """Name and gains."""
         return {"name": self.name, "gains": dict(self.gains.__dict__)}
+
+
+def pd_setup(model: str, parameters: RmpParameters) -> Setup:
+    """The ``pd`` set-up of any model: the joint PD hold and a fall detector."""
+    if model not in MODEL_NAMES:
+        raise ParameterError("model", model, f"one of {list(MODEL_NAMES)}", "pd_setup")
+    return Setup(
+        model, parameters, lock_if_planar(model, JointPdController()), FallDetector(parameters)
+    )

@@ -1,104 +1,56 @@
 """Named model/controller set-ups: what ``--model`` and ``--controller`` mean.
 
-A *set-up* is the person's parameters, a controller and an MII detector that belong
-together:
+A *set-up* (:class:`~controllers.setup.Setup`) is the person's parameters, a controller
+and an MII detector that belong together. :data:`SETUP_FACTORIES` maps each controller
+name to the function that builds its set-up of any model:
 
 =========  ===========  ==========================================================
 model      controller   meaning
 =========  ===========  ==========================================================
 rmp        vmc          RMP with the ankle/hip ICP + VMC controller (thesis ch. 4)
 ip         vmc          IP (all masses at the hip) with the ankle strategy (§5.1)
-ip-planar  any          the IP's set-up with the frontal ankle axis locked: the planar
+rmp, ip    qp           the same strategies as a QP with hard contact limits
+ip-planar  vmc, qp      the IP's set-up with the frontal ankle axis locked: the planar
                         (sagittal) IP of Langlois et al. 2009 (thesis Table 5.4); build
                         its model with ``Setup.rmp_model()``
 any        pd           joint PD hold, no balance strategy: falls only, no MIIs
 =========  ===========  ==========================================================
 
-Other set-ups register themselves with :func:`register` (the QP controller does).
+Adding a controller means adding its factory here. The controllers are imported with
+this module (``qpsolvers`` and OSQP cost ≈ 0.1 s of the ≈ 0.8 s that importing
+:mod:`rmp_pin` already takes; every command that makes a set-up needs them anyway).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Mapping
+from types import MappingProxyType
 
-from rmp_pin.controller import Controller
+from controllers.joint_pd import pd_setup
+from controllers.qp.setups import qp_setup
+from controllers.setup import MODEL_NAMES, PLANAR_MODEL, Setup, SetupFactory
+from controllers.vmc.setups import vmc_setup
 from rmp_pin.exceptions import ParameterError
-from rmp_pin.mii import MiiDetector
-from rmp_pin.person.model import RmpModel
 from rmp_pin.person.parameters import RmpParameters
 
-MODEL_NAMES = ("rmp", "ip", "ip-planar")
+__all__ = ["MODEL_NAMES", "SETUP_FACTORIES", "Setup", "make_setup", "model_parameters"]
 
-
-@dataclass
-class Setup:
-    """Parameters, controller and detector of one simulated person.
-
-    Attributes:
-        model: Model name ("rmp", "ip", ...), stored in events and metadata.
-        parameters: Physical parameters.
-        controller: Balance controller.
-        detector: MII detector, or ``None`` for no MII detection.
-    """
-
-    model: str
-    parameters: RmpParameters
-    controller: Controller
-    detector: MiiDetector | None
-
-    def rmp_model(self) -> RmpModel:
-        """A new model of these parameters ("ip-planar": ankle roll welded)."""
-        if self.model == "ip-planar":
-            from rmp_pin.person.planar_rmp_model import PlanarRmpModel
-
-            return PlanarRmpModel(self.parameters)
-        return RmpModel(self.parameters)
-
-
-SetupFactory = Callable[[str, RmpParameters], Setup]
-_FACTORIES: dict[str, SetupFactory] = {}
-
-
-def register(controller_name: str, factory: SetupFactory) -> None:
-    """Make ``controller_name`` available to :func:`make_setup` and the CLI."""
-    _FACTORIES[controller_name] = factory
+SETUP_FACTORIES: Mapping[str, SetupFactory] = MappingProxyType(
+    {"vmc": vmc_setup, "qp": qp_setup, "pd": pd_setup}
+)
+"""Controller name → ``factory(model, parameters)`` (read-only)."""
 
 
 def model_parameters(model: str, parameters: RmpParameters | None = None) -> RmpParameters:
-    """The parameters of a named model: "rmp" as given; "ip", "ip-planar": masses at the hip."""
+    """The parameters of a named model: "rmp" as given; "ip", "ip-planar": masses at the hip.
+
+    Raises:
+        ParameterError: ``model`` is not one of :data:`MODEL_NAMES`.
+    """
     if model not in MODEL_NAMES:
         raise ParameterError("model", model, f"one of {list(MODEL_NAMES)}", "make_setup")
     base = parameters or RmpParameters()
-    return base.inverted_pendulum() if model in ("ip", "ip-planar") else base
-
-
-def _pd_setup(model: str, parameters: RmpParameters) -> Setup:
-    from controllers.joint_pd import JointPdController
-    from rmp_pin.mii import FallDetector
-
-    return Setup(model, parameters, JointPdController(), FallDetector(parameters))
-
-
-register("pd", _pd_setup)
-
-
-def controller_names() -> list[str]:
-    """Registered controller names."""
-    _load_builtin()
-    return sorted(_FACTORIES)
-
-
-def _load_builtin() -> None:
-    # Controllers that live in their own modules register on import.
-    import importlib
-
-    for module in ("controllers.vmc.setups", "controllers.qp.setups"):
-        try:
-            importlib.import_module(module)
-        except ModuleNotFoundError as error:
-            if error.name != module:
-                raise
+    return base.inverted_pendulum() if model in ("ip", PLANAR_MODEL) else base
 
 
 def make_setup(
@@ -107,18 +59,17 @@ def make_setup(
     """The set-up for a model name and a controller name.
 
     Args:
-        model: "rmp", "ip" or "ip-planar".
-        controller: A registered controller name ("vmc", "pd", "qp", ...).
-        parameters: Base parameters (defaults: thesis §4.4); "ip" moves the masses to the hip.
-    """
-    _load_builtin()
-    if controller not in _FACTORIES:
-        raise ParameterError(
-            "controller", controller, f"one of {sorted(_FACTORIES)}", "make_setup"
-        )
-    if model == "ip-planar":
-        from controllers.frontal_ankle_lock import FrontalAnkleLock
+        model: "rmp", "ip" or "ip-planar" (:data:`MODEL_NAMES`).
+        controller: "vmc", "qp" or "pd" (:data:`SETUP_FACTORIES`).
+        parameters: Base parameters (defaults: thesis §4.4); "ip" and "ip-planar" move
+            the masses to the hip.
 
-        ip = _FACTORIES[controller]("ip", model_parameters(model, parameters))
-        return Setup(model, ip.parameters, FrontalAnkleLock(ip.controller), ip.detector)
-    return _FACTORIES[controller](model, model_parameters(model, parameters))
+    Raises:
+        ParameterError: An unknown model or controller name, naming the allowed ones.
+    """
+    factory = SETUP_FACTORIES.get(controller)
+    if factory is None:
+        raise ParameterError(
+            "controller", controller, f"one of {sorted(SETUP_FACTORIES)}", "make_setup"
+        )
+    return factory(model, model_parameters(model, parameters))

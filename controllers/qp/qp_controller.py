@@ -12,8 +12,8 @@ which made the default solver six times slower than DAQP and a 300-s trial run a
 inequality rows, 9 bounds — only its values, so the default path keeps one
 :class:`~controllers.qp.osqp_workspace.OsqpWorkspace` per controller: OSQP is set up once
 with the dense pattern and each step updates ``P``, ``A``, ``q``, ``l``, ``u`` in place
-and warm starts from the previous primal and dual (``osqp_workspace=False`` sends OSQP
-through qpsolvers like the others). Every other backend (``solver="daqp"``,
+and warm starts from the previous primal and dual (``QpSettings(osqp_workspace=False)``
+sends OSQP through qpsolvers like the others). Every other backend (``solver="daqp"``,
 ``"proxqp"``, ``"clarabel"``, …) goes through :func:`qpsolvers.solve_problem`, warm
 started with the previous torques as ``initvals``.
 
@@ -57,6 +57,18 @@ says which ("ok", "relaxed", or the full problem's "failed", "inaccurate", "erro
 ``relaxed_solves``) and the COP constraint's activity are in
 :meth:`QpBalanceController.describe` (hence a trial's metadata) and, step by step, in
 :meth:`QpBalanceController.step_log`.
+
+*A solver that keeps failing* is not degraded further: after more than
+``QpSettings.max_consecutive_failures`` steps in a row with a held command (default
+100: 1 s at 100 Hz), :meth:`~QpBalanceController.step` raises
+:class:`~rmp_pin.exceptions.SimulationError`. Holding one command that long is no longer
+balance control, and the trial would report as a success what is a QP the solver
+cannot solve — a wrong setting or a model the QP does not describe (upkie's rule treats
+it as bad input, not as a numerical accident). The CLI then prints the error, writes no
+output and exits with status 2; a sweep records the task as failed. A success (full or
+relaxed) restarts the count; the detector's reset after a fall does not, so a solver that
+fails through fall after fall is caught too. A fall itself fails a handful of steps
+(the relaxed retry covers most of them) and the person is reset within a second.
 """
 
 from __future__ import annotations
@@ -73,27 +85,15 @@ import qpsolvers
 from numpy.typing import NDArray
 
 from controllers.qp.osqp_workspace import OsqpWorkspace
-from controllers.qp.qp_formulation import (
-    COP_ROWS,
-    BalanceQp,
-    QpFormulation,
-    QpGains,
-    QpLimits,
-    QpWeights,
-)
+from controllers.qp.qp_formulation import COP_ROWS, BalanceQp, QpFormulation
+from controllers.qp.qp_settings import QpSettings
 from rmp_pin.controller import Command, Controller, Observation
-from rmp_pin.exceptions import ParameterError
+from rmp_pin.exceptions import SimulationError
 from rmp_pin.person.model import V_HIP
 from rmp_pin.person.parameters import RmpParameters
+from rmp_pin.person.planar_rmp_model import PlanarRmpModel
 
-__all__ = [
-    "STEP_LOG_COLUMNS",
-    "QpBalanceController",
-    "QpGains",
-    "QpLimits",
-    "QpWeights",
-    "solver_settings",
-]
+__all__ = ["STEP_LOG_COLUMNS", "QpBalanceController", "solver_settings"]
 
 LOGGER = logging.getLogger(__name__)
 
@@ -128,108 +128,50 @@ def solver_settings(solver: str) -> dict[str, Any]:
     return dict(SOLVER_SETTINGS.get(solver, {}))
 
 
-def check_solver(solver: str, owner: str) -> str:
-    """Return ``solver`` if qpsolvers has it installed, else raise how to install it.
-
-    Raises:
-        ParameterError: The backend is not installed.
-    """
-    if solver not in qpsolvers.available_solvers:
-        raise ParameterError(
-            "solver",
-            solver,
-            f"an installed qpsolvers backend (found: {', '.join(qpsolvers.available_solvers)}); "
-            f"pip install qpsolvers[{solver}]",
-            owner,
-        )
-    return solver
-
-
 class QpBalanceController(Controller):
     """Ankle/hip balance as a QP (see the module docstring).
 
     Args:
-        parameters: The person's parameters (support rectangle, limits, setpoints).
-        weights: Cost weights (:class:`~controllers.qp.qp_formulation.QpWeights`).
-        limits: Friction, normal-force, torque and range limits.
-        gains: Eq. (4.1)'s ``K_p``, the desired ICP, the hip lock and setpoint gains.
-        solver: "osqp" (default) or any installed qpsolvers backend ("daqp", "proxqp",
-            "clarabel", ...).
-        use_hip: ``False`` for the inverted pendulum (hip torque 0, no hip strategy).
-        warm_start: Start each solve from the previous solution (OSQP's workspace:
-            primal and dual; qpsolvers: the torques as ``initvals``).
-        osqp_workspace: With ``solver="osqp"``, keep one OSQP workspace across steps
-            (module docstring); ``False`` sends OSQP through qpsolvers, which sets it up
-            again at every step (≈ 1 ms). Ignored for other solvers.
-        active_tolerance_m: COP distance to an edge below which the COP constraint
-            counts as active [m].
-        hip_use_threshold_radps2: Hip acceleration departure from the lock above which
-            the hip counts as used [rad/s²].
-        feasibility_tolerance: Largest constraint violation accepted from a solver, in
-            the constraint's units (N, N·m, m/s², rad/s²); beyond it the solve is
-            "inaccurate" and the last command is kept.
+        parameters: The person's parameters (support rectangle, limits, setpoints);
+            default thesis §4.4.
+        settings: Weights, limits, gains, model variant, solver and tolerances
+            (:class:`~controllers.qp.qp_settings.QpSettings`); default its defaults.
+
+    Attributes:
+        failure_count: Steps that held the last command (no solve succeeded).
+        relaxed_count: Steps solved without the joint ranges.
+        cop_active_count: Steps with the COP constraint active.
+        step_count: Steps taken.
     """
 
     name = "qp"
 
     def __init__(
-        self,
-        parameters: RmpParameters | None = None,
-        *,
-        weights: QpWeights | None = None,
-        limits: QpLimits | None = None,
-        gains: QpGains | None = None,
-        solver: str = "osqp",
-        use_hip: bool = True,
-        warm_start: bool = True,
-        osqp_workspace: bool = True,
-        active_tolerance_m: float = 5e-4,
-        hip_use_threshold_radps2: float = 0.5,
-        feasibility_tolerance: float = 1e-3,
+        self, parameters: RmpParameters | None = None, settings: QpSettings | None = None
     ) -> None:
         self.parameters = parameters or RmpParameters()
-        self.solver = check_solver(solver, "QpBalanceController")
-        for field_name, value in (
-            ("active_tolerance_m", active_tolerance_m),
-            ("hip_use_threshold_radps2", hip_use_threshold_radps2),
-            ("feasibility_tolerance", feasibility_tolerance),
-        ):
-            if not (np.isfinite(value) and value > 0.0):
-                raise ParameterError(
-                    field_name, value, "a finite value > 0", "QpBalanceController"
-                )
-        self.formulation = QpFormulation(self.parameters, weights, limits, gains, use_hip=use_hip)
-        self.use_hip = use_hip
-        self.warm_start = warm_start
-        self.active_tolerance_m = float(active_tolerance_m)
-        self.hip_use_threshold_radps2 = float(hip_use_threshold_radps2)
-        self.feasibility_tolerance = float(feasibility_tolerance)
-        self._settings = solver_settings(solver)
-        self.osqp_workspace = bool(osqp_workspace) and solver == "osqp"
+        self.settings = settings or QpSettings()
+        s = self.settings
+        self.formulation = QpFormulation(
+            self.parameters,
+            s.weights,
+            s.limits,
+            s.gains,
+            use_hip=s.use_hip,
+            frontal_ankle_locked=s.frontal_ankle_locked,
+        )
+        self._solver_settings = solver_settings(s.solver)
+        self._use_workspace = s.osqp_workspace and s.solver == "osqp"
         #: One workspace per problem shape: the full QP and the relaxed one.
         self._workspaces: dict[bool, OsqpWorkspace] = {}
         self.failure_count = 0
         self.relaxed_count = 0
         self.cop_active_count = 0
         self.step_count = 0
+        self._consecutive_failures = 0
         self._log: list[tuple[float, bool, str, str, float]] = []
         self._tau: NDArray[np.float64] | None = None
         self._x: NDArray[np.float64] | None = None
-
-    @property
-    def weights(self) -> QpWeights:
-        """The cost weights."""
-        return self.formulation.weights
-
-    @property
-    def limits(self) -> QpLimits:
-        """The hard limits."""
-        return self.formulation.limits
-
-    @property
-    def gains(self) -> QpGains:
-        """The reference strategy's gains."""
-        return self.formulation.gains
 
     def reset(self) -> None:
         """Forget the warm start and the held command (the counts and the log stay).
@@ -244,13 +186,15 @@ class QpBalanceController(Controller):
     def clear_log(self) -> None:
         """Forget the counts and the step log (between trials with the same instance)."""
         self.failure_count = self.relaxed_count = self.cop_active_count = 0
-        self.step_count = 0
+        self.step_count = self._consecutive_failures = 0
         self._log.clear()
 
     def _workspace(self, joint_ranges: bool) -> OsqpWorkspace:
         workspace = self._workspaces.get(joint_ranges)
         if workspace is None:
-            workspace = OsqpWorkspace({**self._settings, "warm_starting": self.warm_start})
+            workspace = OsqpWorkspace(
+                {**self._solver_settings, "warm_starting": self.settings.warm_start}
+            )
             self._workspaces[joint_ranges] = workspace
         return workspace
 
@@ -258,14 +202,17 @@ class QpBalanceController(Controller):
         self, problem: qpsolvers.Problem, joint_ranges: bool = True
     ) -> tuple[NDArray[np.float64] | None, str]:
         try:
-            if self.osqp_workspace:
+            if self._use_workspace:
                 solution = self._workspace(joint_ranges).solve(problem)
             else:
-                initvals = self._x if self.warm_start else None
+                initvals = self._x if self.settings.warm_start else None
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
                     solution = qpsolvers.solve_problem(
-                        problem, self.solver, initvals=initvals, **self._settings
+                        problem,
+                        self.settings.solver,
+                        initvals=initvals,
+                        **self._solver_settings,
                     )
         except Exception as error:
             return None, f"error: {type(error).__name__}: {error}"
@@ -276,7 +223,7 @@ class QpBalanceController(Controller):
         violation = max(
             (problem.G @ x - problem.h).max(), (problem.lb - x).max(), (x - problem.ub).max()
         )
-        if violation > self.feasibility_tolerance:
+        if violation > self.settings.feasibility_tolerance:
             return None, "inaccurate"
         return x, "ok"
 
@@ -301,7 +248,7 @@ class QpBalanceController(Controller):
                 "ranges (relaxed solve %d)",
                 status,
                 observation.time_s,
-                self.solver,
+                self.settings.solver,
                 self.relaxed_count,
             )
         return tau, "relaxed"
@@ -309,14 +256,29 @@ class QpBalanceController(Controller):
     def _fallback(
         self, observation: Observation, status: str, qp: BalanceQp | None
     ) -> NDArray[np.float64]:
-        """The last command; before any, the reference strategy clipped to the bounds."""
+        """The last command; before any, the reference strategy clipped to the bounds.
+
+        Raises:
+            SimulationError: More than ``settings.max_consecutive_failures`` steps in a
+                row have failed (module docstring, *Failures*).
+        """
         self.failure_count += 1
+        self._consecutive_failures += 1
+        limit = self.settings.max_consecutive_failures
+        if self._consecutive_failures > limit:
+            raise SimulationError(
+                f"the QP solver {self.settings.solver!r} found no usable solution in "
+                f"{self._consecutive_failures} steps in a row, up to t = "
+                f"{observation.time_s:.3f} s (last: {status}): the controller held its last "
+                "command all along, which is no balance control. Check the QP's settings "
+                f"and the model (QpSettings.max_consecutive_failures = {limit})"
+            )
         if self.failure_count == 1 or self.failure_count % 100 == 0:
             LOGGER.warning(
                 "QP solve %s at t = %.3f s with %s (failure %d); holding the last command",
                 status,
                 observation.time_s,
-                self.solver,
+                self.settings.solver,
                 self.failure_count,
             )
         if self._tau is not None:
@@ -326,8 +288,20 @@ class QpBalanceController(Controller):
         return np.zeros(9)
 
     def step(self, observation: Observation, dt: float) -> Command:
-        """Solve the QP; on failure, without the joint ranges; else hold the last command."""
+        """Solve the QP; on failure, without the joint ranges; else hold the last command.
+
+        Raises:
+            SimulationError: The model's frontal ankle axis is welded and the settings
+                do not say so, or the other way round; or the solver has failed too many
+                steps in a row (module docstring, *Failures*).
+        """
         start = time.perf_counter()
+        if isinstance(observation.rmp, PlanarRmpModel) != self.settings.frontal_ankle_locked:
+            raise SimulationError(
+                f"QpSettings.frontal_ankle_locked = {self.settings.frontal_ankle_locked} "
+                f"does not match the model, a {type(observation.rmp).__name__}: it is True "
+                "exactly for a PlanarRmpModel (ankle_roll welded, model 'ip-planar')"
+            )
         self.step_count += 1
         info: dict[str, float | str] = {}
         qp = None
@@ -336,7 +310,7 @@ class QpBalanceController(Controller):
             problem = qp.condensed_problem()
         except (np.linalg.LinAlgError, ValueError) as error:
             tau, status = None, f"error: {error}"
-            detail = "error"
+            detail = status
         else:
             tau, status = self._solve(problem)
             if tau is None:
@@ -349,14 +323,16 @@ class QpBalanceController(Controller):
         if tau is None or qp is None:
             tau = self._fallback(observation, detail, qp)
         else:
+            self._consecutive_failures = 0
             self._x = tau
             self._tau = tau
             z = qp.z_of(tau)
             margin = qp.inequality_bound[COP_ROWS] - qp.inequality_matrix[COP_ROWS] @ z
             f_z = max(float(z[11]), 1e-9)
-            cop_active = bool(np.min(margin) / f_z <= self.active_tolerance_m)
+            cop_active = bool(np.min(margin) / f_z <= self.settings.active_tolerance_m)
             hip_departure = float(np.linalg.norm(z[V_HIP] - qp.hip_acceleration_lock))
-            if cop_active and self.use_hip and hip_departure > self.hip_use_threshold_radps2:
+            hip_used = hip_departure > self.settings.hip_use_threshold_radps2
+            if cop_active and self.settings.use_hip and hip_used:
                 strategy = "ankle_hip"
             cop = np.array([-z[13] / f_z, z[12] / f_z])
             info.update(
@@ -389,12 +365,12 @@ class QpBalanceController(Controller):
         """Name, solver, weights, limits, gains, and the counts of this instance."""
         return {
             "name": self.name,
-            "solver": self.solver,
-            "solver_interface": "osqp workspace" if self.osqp_workspace else "qpsolvers",
-            "use_hip": self.use_hip,
-            "weights": dataclasses.asdict(self.weights),
-            "limits": dataclasses.asdict(self.limits),
-            "gains": dataclasses.asdict(self.gains),
+            "solver": self.settings.solver,
+            "solver_interface": "osqp workspace" if self._use_workspace else "qpsolvers",
+            "use_hip": self.settings.use_hip,
+            "weights": dataclasses.asdict(self.settings.weights),
+            "limits": dataclasses.asdict(self.settings.limits),
+            "gains": dataclasses.asdict(self.settings.gains),
             "steps": self.step_count,
             "solve_failures": self.failure_count,
             "relaxed_solves": self.relaxed_count,

@@ -65,6 +65,21 @@ deck solve 9 linear equations in 9 unknowns (``T1 τ* = r1``)::
 (``e_hip`` the rotation vector taking the trunk back to the leg). Their COM acceleration
 ``c̈*`` is the exact counterpart of the LIP's ``ω0² (c − COP_des)``.
 
+*Torques the person does not have* are bounded to 0 and replace, in ``T1 τ* = r1``, the
+row of the task they would serve:
+
+* the inverted pendulum (``use_hip=False``, thesis §5.1): ``τ_hip = 0`` replaces the
+  hip lock's three rows;
+* the planar IP (``frontal_ankle_locked=True``): its model,
+  :class:`~rmp_pin.person.planar_rmp_model.PlanarRmpModel`, welds ``ankle_roll``, so
+  the roll torque moves nothing but the weld's own (decoupled) coordinate and the frontal
+  moment is the weld's. ``τ_roll = 0`` replaces the lateral COP row — with it in place
+  the 9 equations are singular, the roll column of ``S`` having no wrench part. The
+  lateral COP ``τ_Ox / f_z`` then follows from the dynamics; the COP rectangle still
+  bounds it (through ``f_z``, which the leg sets). ``M`` and ``h`` are the welded
+  model's own (``observation.rmp``), so the QP's dynamics are the ones the simulator
+  integrates.
+
 **Cost.** Stay as close to that strategy as the constraints allow, in the metric of what
 matters for balance::
 
@@ -92,6 +107,7 @@ import qpsolvers
 from numpy.typing import NDArray
 from scipy.linalg.lapack import dgesv, dposv
 
+from controllers.frontal_ankle_lock import V_ANKLE_ROLL
 from controllers.vmc.capture_point_control import CapturePointControl
 from controllers.vmc.gains import CapturePointGains
 from rmp_pin.controller import Observation
@@ -119,21 +135,27 @@ W0 = NV_PERSON
 #: Inequality rows: COP (4), normal force (1), friction (4), joint ranges (2 × 9).
 COP_ROWS = slice(0, 4)
 NORMAL_ROW = 4
-FRICTION_ROWS = slice(5, 9)
 RANGE_ROWS = slice(9, 27)  # last: the relaxed problem keeps rows [0, RANGE_ROWS.start)
 N_INEQUALITIES = 27
+#: Rows of the reference's equations ``T1 τ* = r1`` that place the COP (the others, from
+#: row 2 on, are the accelerations of coordinates 2–8: leg, hip, mass pairs).
+REFERENCE_COP_X_ROW = 0
+REFERENCE_COP_Y_ROW = 1
 
 
-def _check_fields(
+def check_fields(
     instance: object, owner: str, bounds: dict[str, tuple[float, float, str]]
 ) -> None:
-    for f in fields(instance):  # type: ignore[arg-type]
-        value = getattr(instance, f.name)
-        if f.name not in bounds:
-            continue
-        lo, hi, text = bounds[f.name]
-        if not (isinstance(value, (int, float)) and math.isfinite(value) and lo <= value <= hi):
-            raise ParameterError(f.name, value, text, owner)
+    """Raise if a numeric field of a dataclass is outside its ``(lo, hi, text)`` range.
+
+    Raises:
+        ParameterError: Naming the field, its value and ``text`` (the allowed range).
+    """
+    for name, (lo, hi, text) in bounds.items():
+        value = getattr(instance, name)
+        numeric = isinstance(value, (int, float)) and not isinstance(value, bool)
+        if not (numeric and math.isfinite(value) and lo <= value <= hi):
+            raise ParameterError(name, value, text, owner)
 
 
 @dataclass(frozen=True)
@@ -170,7 +192,7 @@ class QpWeights:
     untasked: float = 1e-10
 
     def __post_init__(self) -> None:
-        _check_fields(
+        check_fields(
             self, "QpWeights", {f.name: (0.0, 1e6, "0 <= value <= 1e6") for f in fields(self)}
         )
         if self.com_acceleration <= 0.0:
@@ -208,7 +230,7 @@ class QpLimits:
     hip_range_fraction: float = 0.9
 
     def __post_init__(self) -> None:
-        _check_fields(
+        check_fields(
             self,
             "QpLimits",
             {
@@ -249,7 +271,7 @@ class QpGains:
     mass_kd: float = 40.0
 
     def __post_init__(self) -> None:
-        _check_fields(
+        check_fields(
             self,
             "QpGains",
             {
@@ -379,6 +401,9 @@ class QpFormulation:
         gains: Reference strategy gains (eq. (4.1), eq. (4.4), setpoints).
         use_hip: ``False`` for the inverted pendulum (thesis §5.1): hip torques are 0,
             the hip lock is dropped and no hip strategy exists.
+        frontal_ankle_locked: ``True`` for a model whose ``ankle_roll`` is welded
+            (:class:`~rmp_pin.person.planar_rmp_model.PlanarRmpModel`, the planar IP):
+            the roll torque is 0 and the reference leaves the lateral COP to the weld.
     """
 
     def __init__(
@@ -389,12 +414,14 @@ class QpFormulation:
         gains: QpGains | None = None,
         *,
         use_hip: bool = True,
+        frontal_ankle_locked: bool = False,
     ) -> None:
         self.parameters = parameters
         self.weights = weights or QpWeights()
         self.limits = limits or QpLimits()
         self.gains = gains or QpGains()
         self.use_hip = use_hip
+        self.frontal_ankle_locked = frontal_ankle_locked
         p, w, lim = parameters, self.weights, self.limits
         support = p.support
         self.capture_point_control = CapturePointControl(self.gains.capture_point, support)
@@ -411,9 +438,16 @@ class QpFormulation:
         self.upper = np.full(NV_PERSON, lim.torque_bound)
         self.lower[V_ANKLE] = -p.ankle_torque_limit_nm
         self.upper[V_ANKLE] = p.ankle_torque_limit_nm
-        if not use_hip:
-            self.lower[V_HIP] = 0.0
-            self.upper[V_HIP] = 0.0
+        # Torques the person does not have: bounded to 0, and each replaces in the
+        # reference the row of the task it would serve (module docstring).
+        fixed = [(row, row) for row in range(V_HIP.start, V_HIP.stop)] if not use_hip else []
+        if frontal_ankle_locked:
+            fixed.append((REFERENCE_COP_Y_ROW, V_ANKLE_ROLL))
+        self._fixed_rows = np.array([row for row, _ in fixed], dtype=int)
+        self._fixed_matrix = np.zeros((len(fixed), NV_PERSON))
+        for k, (_, column) in enumerate(fixed):
+            self._fixed_matrix[k, column] = 1.0
+            self.lower[column] = self.upper[column] = 0.0
         # Joint ranges (position bounds of every velocity coordinate).
         hip = lim.hip_range_fraction * p.hip_range_rad
         self._q_min = np.array(
@@ -514,17 +548,15 @@ class QpFormulation:
         # Reference: the 9 × 9 system T1 τ* = r1 (module docstring).
         cop_des = self.cop_desired(observation)
         task = self._task
-        task[0, W0 + 4], task[0, W0 + 2] = -1.0, -cop_des[0]
-        task[1, W0 + 3], task[1, W0 + 2] = 1.0, -cop_des[1]
+        task[REFERENCE_COP_X_ROW, W0 + 4], task[REFERENCE_COP_X_ROW, W0 + 2] = -1.0, -cop_des[0]
+        task[REFERENCE_COP_Y_ROW, W0 + 3], task[REFERENCE_COP_Y_ROW, W0 + 2] = 1.0, -cop_des[1]
         t1 = task @ selection
         r1 = np.empty(NV_PERSON)
         r1[:2] = 0.0
         r1[2:] = desired
         r1 -= task @ offset
-        if not self.use_hip:
-            t1[3:6] = 0.0
-            t1[3:6, V_HIP] = np.eye(3)
-            r1[3:6] = 0.0
+        t1[self._fixed_rows] = self._fixed_matrix
+        r1[self._fixed_rows] = 0.0
         _, _, tau_ref, info = dgesv(t1, r1)
         if info != 0:
             raise np.linalg.LinAlgError(f"the reference strategy is singular (dgesv {info})")

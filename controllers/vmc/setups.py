@@ -1,21 +1,20 @@
 """The ``vmc`` set-ups: the thesis's ICP + VMC controllers with their MII detectors (§5.1, §5.5).
 
-=====  =====================================  ==========================================
-model  controller                             detector
-=====  =====================================  ==========================================
-rmp    :class:`~controllers.vmc.ankle_hip.        :class:`~rmp_pin.mii.StrategySwitchDetector`
-       AnkleHipController`                    (MII when the lunge starts)
-ip     :class:`~controllers.vmc.ankle_strategy.   :class:`~rmp_pin.mii.CapturePointExitDetector`
-       AnkleStrategyController`               (MII when the ICP leaves; reset)
-=====  =====================================  ==========================================
-
-Importing this module registers ``"vmc"`` with :func:`controllers.registry.register`;
-:func:`controllers.registry.make_setup` imports it.
+=========  ========================================  ==============================================
+model      controller                                detector
+=========  ========================================  ==============================================
+rmp        :class:`~controllers.vmc.ankle_hip.       :class:`~rmp_pin.mii.StrategySwitchDetector`
+           AnkleHipController`                       (MII when the lunge starts)
+ip         :class:`~controllers.vmc.ankle_strategy.  :class:`~rmp_pin.mii.CapturePointExitDetector`
+           AnkleStrategyController`                  (MII when the ICP leaves; reset)
+ip-planar  the ip's, in :class:`~controllers.        the ip's
+           frontal_ankle_lock.FrontalAnkleLock`
+=========  ========================================  ==============================================
 """
 
 from __future__ import annotations
 
-from controllers.registry import Setup, register
+from controllers.setup import PLANAR_MODEL, Setup, lock_if_planar
 from controllers.vmc.ankle_hip import AnkleHipController
 from controllers.vmc.ankle_strategy import AnkleStrategyController
 from controllers.vmc.gains import CapturePointGains
@@ -27,10 +26,10 @@ from rmp_pin.person.parameters import RmpParameters
 def vmc_setup(
     model: str, parameters: RmpParameters, *, capture_point_gains: CapturePointGains | None = None
 ) -> Setup:
-    """The ``vmc`` set-up of ``model`` ("rmp" or "ip") with the given parameters.
+    """The ``vmc`` set-up of ``model`` ("rmp", "ip" or "ip-planar") with the given parameters.
 
     Args:
-        model: "rmp" or "ip".
+        model: "rmp", "ip" or "ip-planar".
         parameters: The person's parameters (already those of ``model``).
         capture_point_gains: Eq. (4.1)'s gains; default thesis §4.4 (``Kp = 0.78``).
             :mod:`validation.thesis.tuning` varies ``kp`` through this.
@@ -42,14 +41,11 @@ def vmc_setup(
             AnkleHipController(parameters, capture_point_gains),
             StrategySwitchDetector(parameters),
         )
-    if model == "ip":
+    if model in ("ip", PLANAR_MODEL):
         return Setup(
             model,
             parameters,
-            AnkleStrategyController(parameters, capture_point_gains),
+            lock_if_planar(model, AnkleStrategyController(parameters, capture_point_gains)),
             CapturePointExitDetector(parameters),
         )
-    raise ParameterError("model", model, "'rmp' or 'ip'", "vmc_setup")
-
-
-register("vmc", vmc_setup)
+    raise ParameterError("model", model, "'rmp', 'ip' or 'ip-planar'", "vmc_setup")

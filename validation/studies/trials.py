@@ -94,7 +94,7 @@ def run_trial(
         deck_motion: Where and how the person stands on the moving ship.
         model: Model name (:data:`controllers.registry.MODEL_NAMES`: "rmp", "ip",
             "ip-planar").
-        controller: Controller name (:func:`controllers.registry.controller_names`).
+        controller: Controller name (:data:`controllers.registry.SETUP_FACTORIES`).
         duration_s: Simulated time [s]; default the whole motion record (or 300 s for an
             unbounded motion).
         parameters: Base person parameters (thesis §4.4 by default).

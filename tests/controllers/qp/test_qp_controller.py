@@ -21,6 +21,7 @@ from scipy.spatial.transform import Rotation
 from controllers.qp.osqp_workspace import OsqpWorkspace
 from controllers.qp.qp_controller import QpBalanceController, solver_settings
 from controllers.qp.qp_formulation import BalanceQp, QpFormulation, QpLimits, QpWeights
+from controllers.qp.qp_settings import QpSettings
 from controllers.registry import make_setup
 from controllers.vmc.capture_point_control import CapturePointControl
 from controllers.vmc.gains import CapturePointGains
@@ -112,7 +113,7 @@ def test_a_large_push_saturates_the_cop_on_the_toe_and_the_hip_strategy_emerges(
     assert command.info["cop_constraint_active"] == 1.0
     assert command.strategy == "ankle_hip"
     # The trunk is driven away from the hip lock: a pitch torque the lock alone would not ask.
-    assert command.info["hip_departure_radps2"] > controller.hip_use_threshold_radps2
+    assert command.info["hip_departure_radps2"] > controller.settings.hip_use_threshold_radps2
 
 
 @pytest.mark.parametrize("ankle_height_m", [0.0, 0.1])
@@ -163,11 +164,11 @@ def test_over_random_decks_and_states_every_solved_command_keeps_the_contact_lim
     q[Q_LEG] += leg
     q[Q_HIP] = Rotation.from_rotvec(hip).as_quat()
     v = np.array(velocity)
-    controller = QpBalanceController(rmp.parameters, solver="daqp")
+    controller = QpBalanceController(rmp.parameters, QpSettings(solver="daqp"))
     obs = observe(rmp, deck, q, v)
     command = controller.step(obs, 0.01)
     assume(command.info["solve_status"] == "ok")
-    p, limits = rmp.parameters, controller.limits
+    p, limits = rmp.parameters, controller.settings.limits
     wrench = simulated_wrench(obs, command.tau)
     f_z = wrench[2]
     assert f_z >= limits.min_normal_force_n - 1e-6
@@ -271,7 +272,7 @@ def test_an_infeasible_problem_keeps_the_trial_running_and_records_every_fallbac
     parameters = RmpParameters()
     # A normal force of 100 kN cannot be had from a 78-kg person: every solve fails.
     controller = QpBalanceController(
-        parameters, limits=QpLimits(min_normal_force_n=1e5), solver="daqp"
+        parameters, QpSettings(limits=QpLimits(min_normal_force_n=1e5), solver="daqp")
     )
     with caplog.at_level(logging.WARNING, logger="controllers.qp.qp_controller"):
         trial = simulate(still_deck, controller, duration_s=0.5)
@@ -289,7 +290,7 @@ def test_a_backend_that_raises_mid_trial_is_logged_and_the_last_command_is_held(
     still_deck: DeckMotion, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     rmp = RmpModel()
-    controller = QpBalanceController(rmp.parameters, solver="daqp")
+    controller = QpBalanceController(rmp.parameters, QpSettings(solver="daqp"))
     q, v = pushed_state(rmp, (0.02, 0.03))
     obs = observe(rmp, still_deck.state(0.0), q, v)
     first = controller.step(obs, 0.01)
@@ -308,7 +309,7 @@ def test_a_backend_that_raises_mid_trial_is_logged_and_the_last_command_is_held(
 
 def test_an_unknown_solver_is_refused_with_how_to_install_it() -> None:
     with pytest.raises(ParameterError, match=r"pip install qpsolvers\[nosuch\]") as error:
-        QpBalanceController(solver="nosuch")
+        QpSettings(solver="nosuch")
     assert error.value.field == "solver"
 
 
@@ -478,7 +479,7 @@ def test_the_workspace_gives_the_same_iterates_through_the_extension_and_the_pub
 
 def test_the_default_controller_keeps_the_contact_limits_over_a_long_sequence_of_states() -> None:
     controller = QpBalanceController(_MODEL.parameters)
-    s, limits = _MODEL.parameters.support, controller.limits
+    s, limits = _MODEL.parameters.support, controller.settings.limits
     solved = 0
     for obs in _random_observations(100, seed=11):
         command = controller.step(obs, 0.01)
@@ -512,7 +513,7 @@ def test_when_the_joint_ranges_make_the_qp_infeasible_it_is_solved_without_them(
     # Ankle only (IP), ankle range ±0.05 rad, pitching forward at 1 rad/s: stopping
     # inside the range takes a backward ankle acceleration no COP on the foot can give.
     rmp = RmpModel(RmpParameters(ankle_range_rad=0.05))
-    controller = QpBalanceController(rmp.parameters, solver=solver, use_hip=False)
+    controller = QpBalanceController(rmp.parameters, QpSettings(solver=solver, use_hip=False))
     q, v = pushed_state(rmp, (0.0, 1.0))
     obs = observe(rmp, still_deck.state(0.0), q, v)
     qp = controller.formulation.build(obs)
@@ -541,7 +542,7 @@ def test_when_the_joint_ranges_make_the_qp_infeasible_it_is_solved_without_them(
 def test_a_problem_infeasible_even_without_the_joint_ranges_still_falls_back(
     still_deck: DeckMotion,
 ) -> None:
-    controller = QpBalanceController(limits=QpLimits(min_normal_force_n=1e5))
+    controller = QpBalanceController(settings=QpSettings(limits=QpLimits(min_normal_force_n=1e5)))
     rmp = RmpModel()
     command = controller.step(
         observe(rmp, still_deck.state(0.0), *pushed_state(rmp, (0.0, 0.0))), 0.01
