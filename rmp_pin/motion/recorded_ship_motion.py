@@ -77,15 +77,27 @@ import math
 import os
 import re
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, TypeAlias
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
 from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import CubicSpline
 
 from rmp_pin.atomic import atomic_path
+from rmp_pin.decimal_text import DECIMAL_SYNTAX, parse_decimal_cells
 from rmp_pin.exceptions import InputDataError, ParameterError
+from rmp_pin.limits import (
+    RECORD_ANGULAR_RATE,
+    RECORD_DISPLACEMENT,
+    RECORD_LINEAR_RATE,
+    RECORD_ROLL_PITCH,
+    RECORD_TIME,
+    RECORD_TIME_STEP,
+    RECORD_YAW,
+    Limit,
+)
 from rmp_pin.motion.ship_motion import (
     ANGULAR_DOFS,
     LINEAR_DOFS,
@@ -103,8 +115,20 @@ LOWPASS_ORDER: int = 4
 DEFAULT_MAX_GAP_S: float = 1.0
 """Default largest allowed interval between consecutive samples [s]."""
 
-MAX_ROLL_PITCH_RAD: float = 1.0
+MAX_ROLL_PITCH_RAD: float = RECORD_ROLL_PITCH.maximum
 """Largest plausible roll or pitch [rad] (≈ 57°); beyond it a radian column holds degrees."""
+
+TRIM_MARGIN_FILTER_PERIODS: float = 20.0
+"""Samples kept after the span in use, with ``keep_s`` [1 / lowpass_hz].
+
+The zero-phase filter's response to the record's cut end decays like
+``exp(−0.38 · 2π f_c t)`` (its least damped pole pair, damping cos 67.5° = 0.38): after
+20 periods by ``e^−48``, so the motion over the span in use is the untrimmed one's to
+round-off."""
+
+TRIM_MARGIN_SAMPLES: int = 40
+"""Fewest samples kept after the span in use: a not-a-knot spline's end effect decays
+by ``2 − √3 ≈ 0.27`` per knot, ``0.27^40 ≈ 1e-23``."""
 
 CONVENTIONS: tuple[str, ...] = ("z-up", "ned")
 """Accepted input conventions (see the module docstring)."""
@@ -202,27 +226,44 @@ def _angle_columns(columns: list[Any], where: _Where) -> dict[str, str]:
     return chosen
 
 
-def _numeric_column(values: pd.Series, column: str, where: _Where) -> NDArray[np.float64]:
-    """The column as finite floats, or an error naming the first bad cell."""
-    if pd.api.types.is_bool_dtype(values.dtype):
+Column: TypeAlias = pd.Series | pa.ChunkedArray
+"""A column of the input: a DataFrame's, or a CSV file's as pyarrow strings."""
+
+
+def _cell(values: Column, row: int) -> object:
+    return values[row].as_py() if isinstance(values, pa.ChunkedArray) else values.iloc[row]
+
+
+def _numeric_column(
+    values: Column, column: str, where: _Where, limit: Limit | None = None
+) -> NDArray[np.float64]:
+    """The column as finite floats within ``limit``, or an error naming the first bad cell."""
+    if isinstance(values, pd.Series) and pd.api.types.is_bool_dtype(values.dtype):
         raise where.error(f"holds booleans ({values.dtype}), not numbers", column=column)
-    raw = values.to_numpy()
-    try:
-        parsed = np.asarray(raw, dtype=float)
-    except (TypeError, ValueError):
-        for row, value in enumerate(raw):
-            try:
-                float(value)
-            except (TypeError, ValueError):
-                what = "empty cell" if str(value).strip() == "" else "not a number"
-                raise where.error(f"{what}: {_show(value)}", row=row, column=column) from None
-        raise  # pragma: no cover - numpy and float() disagree
+    parsed, bad_row = parse_decimal_cells(values)
+    if bad_row is not None:
+        value = _cell(values, bad_row)
+        what = "empty cell" if str(value).strip() == "" else "not a number"
+        raise where.error(
+            f"{what}: {_show(value)} (expected {DECIMAL_SYNTAX})", row=bad_row, column=column
+        )
     bad = np.flatnonzero(~np.isfinite(parsed))
     if bad.size:
         row = int(bad[0])
         raise where.error(
-            f"value {_show(raw[row])} is not finite (NaN, inf or missing)", row=row, column=column
+            f"value {_show(_cell(values, row))} is not finite (NaN, inf or missing)",
+            row=row,
+            column=column,
         )
+    if limit is not None:
+        outside = np.flatnonzero((parsed < limit.minimum) | (parsed > limit.maximum))
+        if outside.size:
+            row = int(outside[0])
+            raise where.error(
+                f"{_show(_cell(values, row))} is outside {limit.allowed()}",
+                row=row,
+                column=column,
+            )
     return parsed
 
 
@@ -237,6 +278,16 @@ def _check_times(time_s: NDArray[np.float64], max_gap_s: float, where: _Where) -
         else:
             reason = f"time {_show(time_s[row])} s is before {prev}: times must strictly increase"
         raise where.error(reason, row=row, column=TIME_COLUMN)
+    short = np.flatnonzero(step < RECORD_TIME_STEP.minimum)
+    if short.size:
+        row = int(short[0]) + 1
+        raise where.error(
+            f"time step of {step[row - 1]:.6g} s since the previous sample (t = "
+            f"{_show(time_s[row - 1])} s) is too short: the step must be "
+            f"{RECORD_TIME_STEP.allowed()}",
+            row=row,
+            column=TIME_COLUMN,
+        )
     gaps = np.flatnonzero(step > max_gap_s)
     if gaps.size:
         row = int(gaps[0]) + 1
@@ -249,10 +300,13 @@ def _check_times(time_s: NDArray[np.float64], max_gap_s: float, where: _Where) -
         )
 
 
-def _check_radians(angle: str, column: str, values: NDArray[np.float64], where: _Where) -> None:
-    """Refuse a radian column whose size says degrees."""
+def _check_angle(
+    angle: str, column: str, unit: str, values: NDArray[np.float64], where: _Where
+) -> None:
+    """Refuse an angle column whose size is no ship's, or (radians) says degrees."""
     rename = f"looks like degrees: rename the column to {angle}_deg"
-    if angle == "yaw":
+    limit = RECORD_YAW if angle == "yaw" else RECORD_ROLL_PITCH
+    if angle == "yaw" and unit == "rad":
         jumps = np.flatnonzero(np.abs(np.diff(values)) > _MAX_YAW_STEP_RAD)
         if jumps.size:
             row = int(jumps[0]) + 1
@@ -262,27 +316,115 @@ def _check_radians(angle: str, column: str, values: NDArray[np.float64], where: 
                 row=row,
                 column=column,
             )
-        return
-    beyond = np.flatnonzero(np.abs(values) > MAX_ROLL_PITCH_RAD)
+    radians = values if unit == "rad" else np.deg2rad(values)
+    beyond = np.flatnonzero(np.abs(radians) > limit.maximum)
     if beyond.size:
         row = int(beyond[0])
+        hint = f": {rename}" if unit == "rad" and limit is RECORD_ROLL_PITCH else ""
         raise where.error(
-            f"{angle} {_show(values[row])} rad is beyond ±{MAX_ROLL_PITCH_RAD:g} rad "
-            f"(≈ {np.rad2deg(MAX_ROLL_PITCH_RAD):.0f}°), which no ship survives: {rename}",
+            f"{angle} {_show(values[row])} {unit} is beyond ±{limit.maximum:g} rad "
+            f"(≈ {np.rad2deg(limit.maximum):.0f}°), {limit.reason}{hint}",
             row=row,
             column=column,
         )
 
 
-def _check_options(convention: str, lowpass_hz: float | None, max_gap_s: float) -> None:
-    if convention not in CONVENTIONS:
-        raise ParameterError("convention", convention, " or ".join(map(repr, CONVENTIONS)), _OWNER)
-    if lowpass_hz is not None and not (math.isfinite(lowpass_hz) and lowpass_hz > 0.0):
-        raise ParameterError(
-            "lowpass_hz", lowpass_hz, "a cut-off > 0 Hz, or None to disable", _OWNER
+def _check_rates(
+    time_s: NDArray[np.float64], position: NDArray[np.float64], columns: list[str], where: _Where
+) -> None:
+    """Refuse a change between samples faster than any ship moves (a typo or a unit slip)."""
+    rate = np.diff(position, axis=0) / np.diff(time_s)[:, None]
+    for i, column in enumerate(columns):
+        limit = RECORD_LINEAR_RATE if i < 3 else RECORD_ANGULAR_RATE
+        fast = np.flatnonzero(np.abs(rate[:, i]) > limit.maximum)
+        if fast.size:
+            row = int(fast[0]) + 1
+            raise where.error(
+                f"changes at {rate[row - 1, i]:.6g} {limit.unit} since the previous sample, "
+                f"beyond ±{limit.maximum:g} {limit.unit} ({limit.reason}): check this row "
+                f"and the previous one",
+                row=row,
+                column=column,
+            )
+
+
+@dataclass(frozen=True)
+class _Options:
+    """The reading options of :meth:`RecordedShipMotion.from_dataframe` and ``from_csv``."""
+
+    convention: str
+    lowpass_hz: float | None
+    max_gap_s: float
+    keep_s: float | None
+
+    def check(self) -> None:
+        if self.convention not in CONVENTIONS:
+            raise ParameterError(
+                "convention", self.convention, " or ".join(map(repr, CONVENTIONS)), _OWNER
+            )
+        cutoff = self.lowpass_hz
+        if cutoff is not None and not (math.isfinite(cutoff) and cutoff > 0.0):
+            raise ParameterError(
+                "lowpass_hz", cutoff, "a cut-off > 0 Hz, or None to disable", _OWNER
+            )
+        if not (math.isfinite(self.max_gap_s) and self.max_gap_s > 0.0):
+            raise ParameterError("max_gap_s", self.max_gap_s, "a finite interval > 0 s", _OWNER)
+        keep = self.keep_s
+        if keep is not None and not (math.isfinite(keep) and keep > 0.0):
+            raise ParameterError(
+                "keep_s", keep, "a finite span > 0 s, or None for the whole record", _OWNER
+            )
+
+
+def _read_csv_text(path: str | os.PathLike[str], source: str) -> tuple[list[Any], pa.Table]:
+    """The header and every cell as text, in pyarrow string columns named by position.
+
+    The header is named as pandas names it (a repeated ``x`` is ``x.1``).
+
+    Blank lines are rows of empty cells, never skipped, so data row ``r`` stays on file
+    line ``r + 2``; a line with too few or too many fields is an error naming it.
+    """
+    from pyarrow import csv as arrow_csv
+
+    unreadable = "not a readable CSV table"
+    try:
+        names = list(pd.read_csv(path, nrows=0, dtype=str).columns)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise InputDataError(source, f"{unreadable}: {exc}") from exc
+    positions = [str(i) for i in range(len(names))]
+    invalid: list[Any] = []
+
+    def on_invalid_row(row: Any) -> str:
+        invalid.append(row)
+        return "skip"
+
+    try:
+        table = arrow_csv.read_csv(
+            path,
+            read_options=arrow_csv.ReadOptions(
+                column_names=positions, skip_rows=1, use_threads=False
+            ),
+            parse_options=arrow_csv.ParseOptions(
+                ignore_empty_lines=False, invalid_row_handler=on_invalid_row
+            ),
+            convert_options=arrow_csv.ConvertOptions(
+                column_types=dict.fromkeys(positions, pa.string()),
+                null_values=[],
+                strings_can_be_null=False,
+                quoted_strings_can_be_null=False,
+            ),
         )
-    if not (math.isfinite(max_gap_s) and max_gap_s > 0.0):
-        raise ParameterError("max_gap_s", max_gap_s, "a finite interval > 0 s", _OWNER)
+    except pa.ArrowInvalid as exc:
+        raise InputDataError(source, f"{unreadable}: {exc}") from exc
+    if invalid:
+        first = invalid[0]
+        row = None if first.number is None else first.number - 2
+        raise _Where(source, True, pd.RangeIndex(0)).error(
+            f"{first.actual_columns} field(s) where the header has {first.expected_columns}: "
+            f"{first.text[:80]!r}",
+            row=row,
+        )
+    return names, table
 
 
 def _extend_for_filter(
@@ -302,10 +444,27 @@ def _extend_for_filter(
     return np.concatenate([left(time_s, x), x, left(time_s[::-1], x[::-1])[::-1]])
 
 
+def _kept_samples(time_s: NDArray[np.float64], keep_s: float | None, margin_s: float) -> int:
+    """How many leading samples cover ``[t0, t0 + keep_s + margin_s]``, and 40 more.
+
+    All of them if ``keep_s`` is ``None``; 40 is :data:`TRIM_MARGIN_SAMPLES`.
+    """
+    n = len(time_s)
+    if keep_s is None:
+        return n
+    last = int(np.searchsorted(time_s, time_s[0] + keep_s + margin_s, side="right"))
+    return min(n, max(last + TRIM_MARGIN_SAMPLES, MIN_SAMPLES))
+
+
 def _lowpass(
-    time_s: NDArray[np.float64], x: NDArray[np.float64], cutoff_hz: float
+    time_s: NDArray[np.float64], x: NDArray[np.float64], cutoff_hz: float, keep: int
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], str]:
-    """Zero-phase Butterworth low-pass of each column; returns (grid, filtered, grid kind)."""
+    """Zero-phase Butterworth low-pass of each column; returns (grid, filtered, grid kind).
+
+    Only the first ``keep`` samples are filtered; whether to resample, the grid and the
+    sampling rate are decided on the whole record, so that a trimmed record is filtered
+    on the same grid with the same filter as the whole one.
+    """
     from scipy.signal import butter, sosfiltfilt
 
     step = np.diff(time_s)
@@ -314,10 +473,13 @@ def _lowpass(
     if np.max(np.abs(step - mean_step)) > _UNIFORM_TOLERANCE * mean_step:
         n_grid = round((time_s[-1] - time_s[0]) / float(np.median(step))) + 1
         uniform = np.linspace(time_s[0], time_s[-1], max(n_grid, MIN_SAMPLES))
-        x = CubicSpline(time_s, x, axis=0)(uniform)
+        mean_step = (uniform[-1] - uniform[0]) / (len(uniform) - 1)
+        uniform = uniform[: int(np.searchsorted(uniform, time_s[keep - 1], side="right"))]
+        x = CubicSpline(time_s[:keep], x[:keep], axis=0)(uniform)
         time_s = uniform
-        mean_step = (time_s[-1] - time_s[0]) / (len(time_s) - 1)
         grid = f"uniform resample, dt = {mean_step:.6g} s"
+    else:
+        time_s, x = time_s[:keep], x[:keep]
     fs = 1.0 / mean_step
     if cutoff_hz >= 0.5 * fs:
         raise ParameterError(
@@ -355,6 +517,8 @@ class RecordedShipMotion(ShipMotion):
         angle_units: Unit declared for roll, pitch and yaw in the input (``"deg"``/``"rad"``).
         filter_grid: ``"samples"``, a description of the uniform resample grid, or
             ``"none"`` when not filtered.
+        record_end_s: Last sample time of the input [s]; later than :attr:`end_s` when
+            the record was trimmed to the span in use (``keep_s``); ``None``: not known.
     """
 
     time_s: NDArray[np.float64]
@@ -366,6 +530,7 @@ class RecordedShipMotion(ShipMotion):
     n_samples: int = 0
     angle_units: tuple[str, str, str] = ("rad", "rad", "rad")
     filter_grid: str = "none"
+    record_end_s: float | None = None
     _spline: CubicSpline = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -407,6 +572,7 @@ class RecordedShipMotion(ShipMotion):
         lowpass_hz: float | None = DEFAULT_LOWPASS_HZ,
         max_gap_s: float = DEFAULT_MAX_GAP_S,
         source: str = "<DataFrame>",
+        keep_s: float | None = None,
     ) -> RecordedShipMotion:
         """Read a record from a DataFrame in the module's schema (not modified).
 
@@ -416,13 +582,22 @@ class RecordedShipMotion(ShipMotion):
             lowpass_hz: Zero-phase low-pass cut-off [Hz], ``None`` to disable.
             max_gap_s: Largest allowed interval between consecutive samples [s].
             source: Name used in error messages and :meth:`describe`.
+            keep_s: Seconds from the first sample that will be used [s]; later samples,
+                past a margin (:data:`TRIM_MARGIN_FILTER_PERIODS`,
+                :data:`TRIM_MARGIN_SAMPLES`), are checked but not filtered or splined,
+                so memory follows the span used. ``None``: the whole record.
 
         Raises:
             InputDataError: The table breaks the schema (names source, row and column).
             ParameterError: An option is out of range.
         """
-        return cls._from_table(
-            df, _Where(source, False, df.index), convention, lowpass_hz, max_gap_s
+        columns = {name: df.iloc[:, i] for i, name in enumerate(df.columns)}
+        return cls._from_columns(
+            list(df.columns),
+            columns,
+            len(df),
+            _Where(source, False, df.index),
+            _Options(convention, lowpass_hz, max_gap_s, keep_s),
         )
 
     @classmethod
@@ -433,14 +608,20 @@ class RecordedShipMotion(ShipMotion):
         convention: str = "z-up",
         lowpass_hz: float | None = DEFAULT_LOWPASS_HZ,
         max_gap_s: float = DEFAULT_MAX_GAP_S,
+        keep_s: float | None = None,
     ) -> RecordedShipMotion:
         """Read a record from a CSV file with a header row, in the module's schema.
+
+        The cells are read as text into pyarrow string arrays (no Python object per
+        cell), checked to be plain decimals and converted to float64 column by column.
 
         Args:
             path: The CSV file; it is the ``source`` in messages and :meth:`describe`.
             convention: ``"z-up"`` (rmp-pin's) or ``"ned"`` (motion sensor's).
             lowpass_hz: Zero-phase low-pass cut-off [Hz], ``None`` to disable.
             max_gap_s: Largest allowed interval between consecutive samples [s].
+            keep_s: Seconds from the first sample that will be used [s] (see
+                :meth:`from_dataframe`); ``None``: the whole record.
 
         Raises:
             InputDataError: The file breaks the schema (names file, row and column; the
@@ -448,60 +629,68 @@ class RecordedShipMotion(ShipMotion):
             ParameterError: An option is out of range.
         """
         source = str(path)
-        try:
-            # Strings, no NA guessing, blank lines kept: every cell is checked as written
-            # and data row r stays on file line r + 2.
-            df = pd.read_csv(
-                path, dtype=str, keep_default_na=False, na_filter=False, skip_blank_lines=False
-            )
-        except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-            raise InputDataError(source, f"not a readable CSV table: {exc}") from exc
-        return cls._from_table(
-            df, _Where(source, True, df.index), convention, lowpass_hz, max_gap_s
+        names, table = _read_csv_text(path, source)
+        columns = {name: table.column(i) for i, name in enumerate(names)}
+        return cls._from_columns(
+            names,
+            columns,
+            table.num_rows,
+            _Where(source, True, pd.RangeIndex(table.num_rows)),
+            _Options(convention, lowpass_hz, max_gap_s, keep_s),
         )
 
     @classmethod
-    def _from_table(
+    def _from_columns(
         cls,
-        df: pd.DataFrame,
+        names: list[Any],
+        table: dict[Any, Column],
+        n_rows: int,
         where: _Where,
-        convention: str,
-        lowpass_hz: float | None,
-        max_gap_s: float,
+        options: _Options,
     ) -> RecordedShipMotion:
-        _check_options(convention, lowpass_hz, max_gap_s)
-        angle_columns = _angle_columns(list(df.columns), where)
-        if len(df) < MIN_SAMPLES:
-            raise where.error(f"{len(df)} sample(s): a record needs at least {MIN_SAMPLES}")
-        time_s = _numeric_column(df[TIME_COLUMN], TIME_COLUMN, where)
+        options.check()
+        angle_columns = _angle_columns(names, where)
+        if n_rows < MIN_SAMPLES:
+            raise where.error(f"{n_rows} sample(s): a record needs at least {MIN_SAMPLES}")
+        time_s = _numeric_column(table[TIME_COLUMN], TIME_COLUMN, where, RECORD_TIME)
         columns = [*LINEAR_COLUMNS, *(angle_columns[a] for a in ANGULAR_DOFS)]
-        position = np.column_stack([_numeric_column(df[c], c, where) for c in columns])
-        _check_times(time_s, max_gap_s, where)
+        position = np.empty((n_rows, 6))
+        for i, column in enumerate(columns):
+            limit = RECORD_DISPLACEMENT if i < 3 else None
+            position[:, i] = _numeric_column(table[column], column, where, limit)
+        del table  # the text columns of a CSV file are no longer needed
+        _check_times(time_s, options.max_gap_s, where)
         units: list[str] = []
         for i, angle in enumerate(ANGULAR_DOFS, start=3):
             column = angle_columns[angle]
             unit = column.rsplit("_", 1)[1]
             units.append(unit)
-            if unit == "rad":
-                _check_radians(angle, column, position[:, i], where)
-            else:
+            _check_angle(angle, column, unit, position[:, i], where)
+            if unit == "deg":
                 position[:, i] = np.deg2rad(position[:, i])
-        if convention == "ned":
+        if options.convention == "ned":
             position *= _NED_TO_Z_UP_SIGN
         position[:, 5] = np.unwrap(position[:, 5])
-        knots, grid = time_s, "none"
-        if lowpass_hz is not None:
-            knots, position, grid = _lowpass(time_s, position, lowpass_hz)
+        _check_rates(time_s, position, columns, where)
+        record_end_s = float(time_s[-1])
+        if options.lowpass_hz is None:
+            keep = _kept_samples(time_s, options.keep_s, 0.0)
+            knots, position, grid = time_s[:keep], position[:keep], "none"
+        else:
+            margin_s = TRIM_MARGIN_FILTER_PERIODS / options.lowpass_hz
+            keep = _kept_samples(time_s, options.keep_s, margin_s)
+            knots, position, grid = _lowpass(time_s, position, options.lowpass_hz, keep)
         return cls(
             knots,
             position,
             source=where.source,
-            convention=convention,
-            lowpass_hz=lowpass_hz,
-            max_gap_s=max_gap_s,
-            n_samples=len(df),
+            convention=options.convention,
+            lowpass_hz=options.lowpass_hz,
+            max_gap_s=options.max_gap_s,
+            n_samples=n_rows,
             angle_units=(units[0], units[1], units[2]),
             filter_grid=grid,
+            record_end_s=record_end_s,
         )
 
     @property
@@ -559,6 +748,7 @@ class RecordedShipMotion(ShipMotion):
             "start_s": self.start_s,
             "end_s": self.end_s,
             "duration_s": self.duration_s,
+            "record_end_s": self.end_s if self.record_end_s is None else self.record_end_s,
         }
 
 

@@ -17,22 +17,36 @@ from pathlib import Path
 import numpy as np
 
 from rmp_pin.exceptions import ParameterError
+from rmp_pin.limits import (
+    DECK_POINT,
+    METACENTRIC_HEIGHT,
+    PEAK_ENHANCEMENT,
+    PEAK_PERIOD,
+    SHIP_BEAM,
+    SHIP_DRAUGHT,
+    SHIP_LENGTH,
+    SHIP_SPEED,
+    SIGNIFICANT_WAVE_HEIGHT,
+    STANCE,
+    WAVE_HEADING,
+)
 from rmp_pin.motion.deck_motion import DeckMotion
 from rmp_pin.motion.recorded_ship_motion import RecordedShipMotion
 from rmp_pin.motion.ship_motion import RegularWaveShipMotion, ShipMotion
+from validation.cli.flag_types import integer, number, numbers_in_range, quantity
 
 BUILTIN_DECKS = ("regular", "sea")
 
 
 def parse_triple(text: str, flag: str) -> tuple[float, float, float]:
-    """``"x,y,z"`` → three floats; a clear error naming the flag otherwise."""
-    parts = text.split(",")
-    try:
-        values = tuple(float(p) for p in parts)
-    except ValueError:
-        values = ()
-    if len(values) != 3 or not all(np.isfinite(values)):
-        raise ParameterError(flag, text, "three finite numbers separated by commas, e.g. 0,0,2")
+    """``"x,y,z"`` → three coordinates [m], each within :data:`rmp_pin.limits.DECK_POINT`.
+
+    Raises:
+        ParameterError: Naming ``flag``: not three plain decimals, or one out of range.
+    """
+    values = numbers_in_range(text, flag, DECK_POINT)
+    if len(values) != 3:
+        raise ParameterError(flag, text, "three numbers separated by commas, e.g. 0,0,2")
     return (values[0], values[1], values[2])
 
 
@@ -63,28 +77,51 @@ def add_deck_arguments(parser: argparse.ArgumentParser, *, stance: bool = True) 
         "(default 0,0,0; the ship's lab for --deck sea)",
     )
     sea = parser.add_argument_group("built-in sea (--deck sea)")
-    sea.add_argument("--hs-m", type=float, default=None, help="significant wave height [m] (3)")
-    sea.add_argument("--tp-s", type=float, default=None, help="peak period [s] (9)")
     sea.add_argument(
-        "--gamma", type=float, default=None, help="JONSWAP peak enhancement (DNV-RP-C205)"
+        "--hs-m",
+        type=quantity(SIGNIFICANT_WAVE_HEIGHT),
+        default=None,
+        help="significant wave height [m] (3)",
+    )
+    sea.add_argument(
+        "--tp-s", type=quantity(PEAK_PERIOD), default=None, help="peak period [s] (9)"
+    )
+    sea.add_argument(
+        "--gamma",
+        type=quantity(PEAK_ENHANCEMENT),
+        default=None,
+        help="JONSWAP peak enhancement (DNV-RP-C205)",
     )
     sea.add_argument(
         "--wave-heading-deg",
-        type=float,
+        type=quantity(WAVE_HEADING),
         default=None,
         help="wave heading relative to the bow [deg], 180 = head seas (135)",
     )
-    sea.add_argument("--speed-mps", type=float, default=None, help="ship speed [m/s] (2.5)")
-    sea.add_argument("--seed", type=int, default=None, help="random sea seed (2012)")
-    sea.add_argument("--ship-length-m", type=float, default=None, help="waterline length (68)")
-    sea.add_argument("--ship-beam-m", type=float, default=None, help="beam [m] (12.8)")
-    sea.add_argument("--ship-draught-m", type=float, default=None, help="draught [m] (4.6)")
-    sea.add_argument("--block-coefficient", type=float, default=None, help="C_B (0.53)")
-    sea.add_argument("--gm-m", type=float, default=None, help="metacentric height [m] (1.0)")
+    sea.add_argument(
+        "--speed-mps", type=quantity(SHIP_SPEED), default=None, help="ship speed [m/s] (2.5)"
+    )
+    sea.add_argument("--seed", type=integer, default=None, help="random sea seed (2012)")
+    sea.add_argument(
+        "--ship-length-m", type=quantity(SHIP_LENGTH), default=None, help="waterline length (68)"
+    )
+    sea.add_argument(
+        "--ship-beam-m", type=quantity(SHIP_BEAM), default=None, help="beam [m] (12.8)"
+    )
+    sea.add_argument(
+        "--ship-draught-m", type=quantity(SHIP_DRAUGHT), default=None, help="draught [m] (4.6)"
+    )
+    sea.add_argument("--block-coefficient", type=number, default=None, help="C_B (0.53)")
+    sea.add_argument(
+        "--gm-m",
+        type=quantity(METACENTRIC_HEIGHT),
+        default=None,
+        help="metacentric height [m] (1.0)",
+    )
     if stance:
         parser.add_argument(
             "--stance-deg",
-            type=float,
+            type=quantity(STANCE),
             default=90.0,
             help="stance angle [deg]: 0 faces the bow, 90 faces port (default 90)",
         )

@@ -240,6 +240,7 @@ def test_csv_written_by_write_ship_motion_csv_reads_back_the_same_samples(
         "start_s": -4.0,
         "end_s": time_s[-1],
         "duration_s": time_s[-1] + 4.0,
+        "record_end_s": time_s[-1],
     }
 
 
