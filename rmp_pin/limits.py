@@ -16,6 +16,7 @@ quantity                        unit   range            source of the bounds
 ``peak_period_s``               s      [1, 30]          our choice: ocean swell peaks below 25 s
 ``peak_enhancement``            –      [1, 7]           JONSWAP γ range, DNV-RP-C205 §3.5.5
 ``wave_heading_deg``            deg    [−360, 360]      our choice: an angle within one turn
+``sweep_wave_heading_deg``      deg    [0, 360]         the sweep's directions, one turn
 ``ship_speed_m_s``              m/s    [0, 30]          our choice: ≈ 58 kn, above ships' speeds
 ``ship_length_m``               m      (0, 500]         longest ship built: 458 m (Seawise Giant)
 ``ship_beam_m``                 m      (0, 150]         our choice (crane vessel Pioneering
@@ -140,6 +141,13 @@ PEAK_ENHANCEMENT = Limit(
 WAVE_HEADING = Limit(
     "wave_heading_deg", "deg", -360.0, 360.0, "our choice: an angle within one turn"
 )
+SWEEP_WAVE_HEADING = Limit(
+    "sweep_wave_heading_deg",
+    "deg",
+    0.0,
+    360.0,
+    "the sweep's mean wave directions in the ship frame, one turn",
+)
 SHIP_SPEED = Limit(
     "ship_speed_m_s", "m/s", 0.0, 30.0, "our choice: about 58 knots, above ships' speeds"
 )
@@ -227,6 +235,7 @@ LIMITS: dict[str, Limit] = {
         PEAK_PERIOD,
         PEAK_ENHANCEMENT,
         WAVE_HEADING,
+        SWEEP_WAVE_HEADING,
         SHIP_SPEED,
         SHIP_LENGTH,
         SHIP_BEAM,

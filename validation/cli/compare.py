@@ -11,15 +11,15 @@ with several ``--stance-deg``, one sub-folder per stance and a ``stance_deg`` co
 from __future__ import annotations
 
 import argparse
-import math
 from pathlib import Path
 
 import pandas as pd
 
 from controllers.registry import make_setup
 from rmp_pin.atomic import atomic_path, check_writable
-from rmp_pin.exceptions import ParameterError
+from rmp_pin.limits import STANCE, check_trial_size
 from validation.cli.deck_options import add_deck_arguments, deck_motion_from_args
+from validation.cli.flag_types import number, numbers_in_range
 from validation.studies.compare import compare_controllers
 
 NAME = "compare"
@@ -46,14 +46,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--model", default="rmp", help="rmp (ankle/hip) or ip (ankle only)")
     parser.add_argument(
         "--duration",
-        type=float,
+        type=number,
         default=None,
         metavar="S",
         help="simulated time [s] (default: the whole record; 300 s for --deck)",
     )
     parser.add_argument(
         "--window-s",
-        type=float,
+        type=number,
         default=5.0,
         help="event-matching window [s] (default 5, Thesis §5.5)",
     )
@@ -68,31 +68,27 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def stances_deg(tokens: list[str]) -> list[float]:
     """``["0", "45,90"]`` → ``[0.0, 45.0, 90.0]``; a clear error for anything else."""
-    values = []
-    for token in tokens:
-        for part in token.split(","):
-            try:
-                values.append(float(part))
-            except ValueError:
-                raise ParameterError("--stance-deg", part, "angles in degrees") from None
-    return values
+    return [value for token in tokens for value in numbers_in_range(token, "--stance-deg", STANCE)]
 
 
 def run(args: argparse.Namespace) -> int:
     """Compare, print the table, write the files."""
-    if args.duration is not None and not (args.duration > 0 and math.isfinite(args.duration)):
-        raise ParameterError("--duration", args.duration, "a finite number of seconds > 0")
     names = [name.strip() for name in args.controllers.split(",") if name.strip()]
-    args.stance_deg = stances_deg(args.stance_deg)
-    for stance in args.stance_deg:  # every flag checked before the first simulation
-        if not math.isfinite(stance):
-            raise ParameterError("--stance-deg", stance, "finite angles in degrees")
+    args.stance_deg = stances_deg(args.stance_deg)  # every flag checked before any work
     for name in names:
         make_setup(args.model, name)
     check_writable(args.out, folder=True)
+    if args.duration is not None:
+        check_trial_size(
+            args.duration,
+            "--duration",
+            args.out,
+            trials=len(names) * len(args.stance_deg),
+            format=args.format,
+        )
     results = []
     for stance in args.stance_deg:
-        deck = deck_motion_from_args(args, stance_deg=stance, duration_s=args.duration or 300.0)
+        deck = deck_motion_from_args(args, stance_deg=stance, duration_s=args.duration)
         result = compare_controllers(
             deck, names, model=args.model, duration_s=args.duration, window_s=args.window_s
         )

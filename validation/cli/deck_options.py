@@ -14,8 +14,6 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-import numpy as np
-
 from rmp_pin.exceptions import ParameterError
 from rmp_pin.limits import (
     DECK_POINT,
@@ -36,6 +34,8 @@ from rmp_pin.motion.ship_motion import RegularWaveShipMotion, ShipMotion
 from validation.cli.flag_types import integer, number, numbers_in_range, quantity
 
 BUILTIN_DECKS = ("regular", "sea")
+DEFAULT_SEA_DURATION_S = 300.0
+"""Length of the built-in sea when the command gives no duration [s]."""
 
 
 def parse_triple(text: str, flag: str) -> tuple[float, float, float]:
@@ -156,8 +156,16 @@ def sea_ship_motion_from_args(args: argparse.Namespace, duration_s: float) -> Sh
     )
 
 
-def ship_motion_from_args(args: argparse.Namespace, duration_s: float = 300.0) -> ShipMotion:
-    """The ship motion chosen on the command line (``duration_s`` for ``--deck sea``)."""
+def ship_motion_from_args(args: argparse.Namespace, duration_s: float | None = None) -> ShipMotion:
+    """The ship motion chosen on the command line.
+
+    Args:
+        args: Parsed flags of :func:`add_deck_arguments`.
+        duration_s: Simulated time the command line asked for [s], or ``None``: the length
+            of a built-in sea to synthesise (``None``: 300 s), and the span of MOTION.csv
+            that is kept (``None``: the whole record; otherwise the rest is checked but
+            not held in memory, :meth:`RecordedShipMotion.from_csv`'s ``keep_s``).
+    """
     if args.motion and args.deck:
         raise ParameterError("--deck", args.deck, "either MOTION.csv or --deck, not both")
     if args.deck and args.convention != "z-up":
@@ -167,10 +175,14 @@ def ship_motion_from_args(args: argparse.Namespace, duration_s: float = 300.0) -
     if args.deck == "regular":
         return RegularWaveShipMotion()
     if args.deck == "sea":
-        return sea_ship_motion_from_args(args, duration_s)
+        return sea_ship_motion_from_args(
+            args, DEFAULT_SEA_DURATION_S if duration_s is None else duration_s
+        )
     if not args.motion:
         raise ParameterError("MOTION.csv", None, "a motion file, or --deck regular|sea")
-    return RecordedShipMotion.from_csv(Path(args.motion), convention=args.convention)
+    return RecordedShipMotion.from_csv(
+        Path(args.motion), convention=args.convention, keep_s=duration_s
+    )
 
 
 def deck_point_from_args(args: argparse.Namespace) -> tuple[float, float, float]:
@@ -185,17 +197,17 @@ def deck_point_from_args(args: argparse.Namespace) -> tuple[float, float, float]
 
 
 def deck_motion_from_args(
-    args: argparse.Namespace, stance_deg: float | None = None, duration_s: float = 300.0
+    args: argparse.Namespace, stance_deg: float | None = None, duration_s: float | None = None
 ) -> DeckMotion:
     """The deck motion chosen on the command line, at ``stance_deg`` or ``--stance-deg``.
 
     Args:
         args: Parsed flags of :func:`add_deck_arguments`.
         stance_deg: Stance angle [deg]; default ``--stance-deg``.
-        duration_s: Length of a built-in sea to synthesise [s].
+        duration_s: Simulated time asked for [s], or ``None`` (see
+            :func:`ship_motion_from_args`).
     """
     stance = args.stance_deg if stance_deg is None else stance_deg
-    if not np.isfinite(stance):
-        raise ParameterError("--stance-deg", stance, "a finite angle in degrees")
+    STANCE.check(stance, "--stance-deg")
     ship = ship_motion_from_args(args, duration_s)
     return DeckMotion.from_stance_deg(ship, stance, deck_point_from_args(args))

@@ -9,12 +9,21 @@ from tqdm import tqdm
 
 from rmp_pin.atomic import check_writable
 from rmp_pin.exceptions import ParameterError
+from rmp_pin.limits import check_trial_size
 from validation.cli.deck_options import (
     add_deck_arguments,
     deck_point_from_args,
     ship_motion_from_args,
 )
-from validation.studies.demo import SCENE_FILE, demo_tasks, mii_count_table, run_demo
+from validation.cli.flag_types import integer, number
+from validation.studies.demo import (
+    DEMO_MODELS,
+    DEMO_STANCES_DEG,
+    SCENE_FILE,
+    demo_tasks,
+    mii_count_table,
+    run_demo,
+)
 
 NAME = "demo"
 HELP = "5-minute IP and RMP trials at 0°, 45° and 90° on the built-in sea; MII counts"
@@ -26,7 +35,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.set_defaults(deck="sea")
     parser.add_argument(
         "--duration",
-        type=float,
+        type=number,
         default=300.0,
         metavar="S",
         help="simulated time per trial [s] (default 300)",
@@ -35,10 +44,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--out", default="out/demo", metavar="DIR", help="output folder (default out/demo)"
     )
     parser.add_argument(
-        "--workers", type=int, default=None, help="worker processes (default: one per core)"
+        "--workers", type=integer, default=None, help="worker processes (default: one per core)"
     )
     parser.add_argument(
-        "--fps", type=float, default=15.0, help="frame rate of each scene.html (default 15)"
+        "--fps", type=number, default=15.0, help="frame rate of each scene.html (default 15)"
     )
     parser.add_argument(
         "--no-render", action="store_true", help="write the trials only: no scene.html, no plots"
@@ -52,6 +61,9 @@ def run(args: argparse.Namespace) -> int:
     if args.workers is not None and args.workers < 1:
         raise ParameterError("--workers", args.workers, "a whole number >= 1")
     out = check_writable(args.out, folder=True)
+    check_trial_size(
+        args.duration, "--duration", out, trials=len(DEMO_MODELS) * len(DEMO_STANCES_DEG)
+    )
     ship = ship_motion_from_args(args, duration_s=args.duration)
     tasks = demo_tasks(
         ship,

@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 
 from rmp_pin.trial import Trial
+from validation.cli.flag_types import integer
 from validation.render.trial_plots import PlotSize, plot_trial
 
 NAME = "plot"
@@ -24,19 +25,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--width",
-        type=int,
+        type=integer,
         default=1200,
         help="width of each figure in pixels (default: %(default)s)",
     )
     parser.add_argument(
         "--height",
-        type=int,
+        type=integer,
         default=800,
         help="height of each figure in pixels (default: %(default)s)",
     )
     parser.add_argument(
         "--dpi",
-        type=int,
+        type=integer,
         default=100,
         help="dots per inch; text scales with it (default: %(default)s)",
     )

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from rmp_pin.atomic import atomic_path
+from validation.cli.flag_types import number
 from validation.studies.push_recovery import DIRECTIONS, PushRecoverySettings, push_recovery_table
 
 NAME = "push-recovery"
@@ -23,14 +24,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--controller", default="vmc", help="registered controller (vmc)")
     parser.add_argument(
         "--tolerance",
-        type=float,
+        type=number,
         default=0.5,
         metavar="NS",
         help="bisection tolerance on the impulse [N·s] (default 0.5)",
     )
     parser.add_argument(
         "--window-s",
-        type=float,
+        type=number,
         default=6.0,
         metavar="S",
         help="simulated time after the push [s] (default 6)",

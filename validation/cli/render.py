@@ -20,6 +20,7 @@ from pathlib import Path
 
 from rmp_pin.exceptions import ParameterError
 from rmp_pin.trial import Trial
+from validation.cli.flag_types import integer, number
 from validation.render.frame_span import FrameSpan
 from validation.render.headless_browser import CHROMIUM_NAMES, check_size, find_program
 from validation.render.meshcat_html import write_meshcat_html
@@ -41,7 +42,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--at-s",
-        type=float,
+        type=number,
         metavar="T",
         help="trial time of the --png frame in seconds (default: --start-s)",
     )
@@ -52,29 +53,35 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--start-s",
-        type=float,
+        type=number,
         metavar="T",
         help="first frame's trial time in seconds (default: trial start)",
     )
     parser.add_argument(
-        "--end-s", type=float, metavar="T", help="last trial time in seconds (default: trial end)"
+        "--end-s", type=number, metavar="T", help="last trial time in seconds (default: trial end)"
     )
     parser.add_argument(
         "--fps",
-        type=float,
+        type=number,
         default=30.0,
         help="frames per second of the animation and video "
         "(default: %(default)s; lower it to shrink the HTML)",
     )
     parser.add_argument(
-        "--width", type=int, default=1280, help="PNG/MP4 width in pixels (default: %(default)s)"
+        "--width",
+        type=integer,
+        default=1280,
+        help="PNG/MP4 width in pixels (default: %(default)s)",
     )
     parser.add_argument(
-        "--height", type=int, default=720, help="PNG/MP4 height in pixels (default: %(default)s)"
+        "--height",
+        type=integer,
+        default=720,
+        help="PNG/MP4 height in pixels (default: %(default)s)",
     )
     parser.add_argument(
         "--mii-flash-s",
-        type=float,
+        type=number,
         default=1.0,
         help="seconds the support rectangle stays red after an MII (default: %(default)s)",
     )

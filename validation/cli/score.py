@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 
 from rmp_pin.atomic import atomic_path
+from validation.cli.flag_types import number
 from validation.thesis.score_predictions import score_predictions
 from validation.thesis.scoring import DEFAULT_WINDOW_S
 
@@ -30,7 +31,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--window-s",
-        type=float,
+        type=number,
         default=DEFAULT_WINDOW_S,
         help="agreement window in seconds, the bound included (default: %(default)s)",
     )

@@ -3,16 +3,16 @@
 from __future__ import annotations
 
 import argparse
-import math
 from pathlib import Path
 
 from tqdm import tqdm
 
 from controllers.registry import make_setup
 from rmp_pin.atomic import check_writable
-from rmp_pin.exceptions import ParameterError
+from rmp_pin.limits import check_trial_size
 from validation.cli.deck_options import add_deck_arguments, deck_motion_from_args
-from validation.studies.trials import DEFAULT_DURATION_S, default_duration_s, run_trial
+from validation.cli.flag_types import number
+from validation.studies.trials import default_duration_s, run_trial
 
 NAME = "simulate"
 HELP = "simulate one trial and predict its MIIs"
@@ -29,7 +29,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--duration",
-        type=float,
+        type=number,
         default=None,
         metavar="S",
         help="simulated time [s] (default: the whole record; 300 s for --deck)",
@@ -68,12 +68,14 @@ def format_summary(summary: dict[str, object], out: Path) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Simulate, save, summarise."""
-    if args.duration is not None and not (args.duration > 0 and math.isfinite(args.duration)):
-        raise ParameterError("--duration", args.duration, "a finite number of seconds > 0")
     make_setup(args.model, args.controller)  # unknown names fail before any work
     out = check_writable(args.out, folder=True)
-    deck = deck_motion_from_args(args, duration_s=args.duration or DEFAULT_DURATION_S)
+    if args.duration is not None:  # before a sea of that length is synthesised
+        check_trial_size(args.duration, "--duration", out, format=args.format)
+    deck = deck_motion_from_args(args, duration_s=args.duration)
     duration = args.duration or default_duration_s(deck.ship_motion)
+    if args.duration is None and args.motion:
+        check_trial_size(duration, "the whole MOTION.csv (no --duration)", out, format=args.format)
     ticks = round(duration / 0.01)
     with tqdm(
         total=ticks,

@@ -11,9 +11,20 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import re
 
 from rmp_pin.atomic import check_writable
+from rmp_pin.decimal_text import DECIMAL_SYNTAX, parse_decimal
 from rmp_pin.exceptions import ParameterError
+from rmp_pin.limits import (
+    PEAK_PERIOD,
+    SIGNIFICANT_WAVE_HEIGHT,
+    STANCE,
+    SWEEP_WAVE_HEADING,
+    Limit,
+    check_trial_size,
+)
+from validation.cli.flag_types import integer, number, quantity
 from validation.render.operability_plot import DEFAULT_CRITERION_MII_PER_MINUTE, plot_operability
 from validation.studies.sweep import (
     DEFAULT_PEAK_PERIOD_S,
@@ -61,7 +72,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--tp",
         "--tp-s",
         dest="tp",
-        type=float,
+        type=quantity(PEAK_PERIOD),
         default=DEFAULT_PEAK_PERIOD_S,
         metavar="S",
         help="peak period in seconds (default: %(default)s)",
@@ -73,14 +84,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--duration",
-        type=float,
+        type=number,
         default=300.0,
         metavar="S",
         help="simulated seconds per task (default: %(default)s)",
     )
     parser.add_argument(
         "--seed",
-        type=int,
+        type=integer,
         default=2012,
         help="base seed; each task's sea seed is derived from it (default: %(default)s)",
     )
@@ -93,7 +104,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     where = parser.add_mutually_exclusive_group()
     where.add_argument(
         "--workers",
-        type=int,
+        type=integer,
         default=None,
         metavar="N",
         help=f"local worker processes (default: all cores, {os.cpu_count()})",
@@ -105,12 +116,29 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--criterion",
-        type=float,
+        type=number,
         default=DEFAULT_CRITERION_MII_PER_MINUTE,
         metavar="RATE",
         help="operability criterion in MII per minute (default: %(default)s)",
     )
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def axis_in_range(spec: str, flag: str, limit: Limit) -> list[float]:
+    """A sweep axis (:func:`validation.studies.sweep.parse_axis`) of plain decimals in range.
+
+    Raises:
+        ParameterError: Naming ``flag``: a part is not a plain decimal, or a value is
+            outside ``limit``.
+    """
+    for part in re.split("[:,]", spec):
+        if parse_decimal(part) is None:
+            raise ParameterError(flag, spec, f"{DECIMAL_SYNTAX}; {part!r} is not")
+    values = parse_axis(spec, flag)
+    for value in values:
+        if not limit.contains(value):
+            raise ParameterError(flag, spec, f"each value in {limit.allowed()}")
+    return values
 
 
 def run(args: argparse.Namespace) -> int:
@@ -125,15 +153,16 @@ def run(args: argparse.Namespace) -> int:
                 "--models", args.models, f"names from {list(SWEEP_MODELS)}", "rmp-pin sweep"
             )
     tasks = sweep_tasks(
-        headings_deg=parse_axis(args.headings, "--headings"),
-        hs_m=parse_axis(args.hs, "--hs"),
-        stances_deg=parse_axis(args.stance_deg, "--stance-deg"),
+        headings_deg=axis_in_range(args.headings, "--headings", SWEEP_WAVE_HEADING),
+        hs_m=axis_in_range(args.hs, "--hs", SIGNIFICANT_WAVE_HEIGHT),
+        stances_deg=axis_in_range(args.stance_deg, "--stance-deg", STANCE),
         models=models,
         duration_s=args.duration,
         tp_s=args.tp,
         controller=args.controller,
         base_seed=args.seed,
     )
+    check_trial_size(args.duration, "--duration", trials=len(tasks))  # no time series kept
     from controllers.registry import make_setup
 
     for model in sorted({m for m in models if m != "graham"}):

@@ -25,17 +25,21 @@ is used for tuning. ``--out`` writes every evaluated gain (``validation.thesis.t
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from rmp_pin.atomic import atomic_path
+from rmp_pin.decimal_text import parse_decimal
 from rmp_pin.exceptions import InputDataError
+from rmp_pin.limits import DURATION, STANCE, check_trial_size
 from rmp_pin.motion.deck_motion import DeckMotion
 from rmp_pin.motion.recorded_ship_motion import RecordedShipMotion
 from rmp_pin.motion.ship_motion import RegularWaveShipMotion, ShipMotion
 from validation.cli.deck_options import parse_triple
+from validation.cli.flag_types import integer, number
 from validation.thesis.scoring import DEFAULT_WINDOW_S
 from validation.thesis.tables import float_column, read_table, require_columns, text_column
 from validation.thesis.tuning import (
@@ -58,7 +62,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("trials", metavar="TRIALS.csv", help="trials to tune on (see the docs)")
     parser.add_argument("--gain", choices=GAIN_NAMES, default="cop_gain", help="gain to tune")
     parser.add_argument(
-        "--start", type=float, default=THESIS_COP_GAIN, help="first gain (default %(default)s)"
+        "--start", type=number, default=THESIS_COP_GAIN, help="first gain (default %(default)s)"
     )
     parser.add_argument("--model", choices=("rmp", "ip"), default="rmp", help="model")
     parser.add_argument(
@@ -75,49 +79,43 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--test-fraction",
-        type=float,
+        type=number,
         default=None,
         metavar="F",
         help="share of groups held out for scoring (default: none)",
     )
-    parser.add_argument("--seed", type=int, default=0, help="seed of the split")
+    parser.add_argument("--seed", type=integer, default=0, help="seed of the split")
     parser.add_argument(
         "--min-ratio",
-        type=float,
+        type=number,
         default=1.05,
         help="refine until the gain step ratio is at most this",
     )
     parser.add_argument(
-        "--max-evaluations", type=int, default=30, help="budget of evaluated gains"
+        "--max-evaluations", type=integer, default=30, help="budget of evaluated gains"
     )
     parser.add_argument(
         "--window-s",
-        type=float,
+        type=number,
         default=DEFAULT_WINDOW_S,
         help="agreement window [s] (default %(default)s)",
     )
     parser.add_argument(
-        "--workers", type=int, default=1, help="processes simulating trials in parallel"
+        "--workers", type=integer, default=1, help="processes simulating trials in parallel"
     )
     parser.add_argument("--out", metavar="EVALUATIONS.csv", help="write every evaluated gain")
 
 
 def _times(cell: str, source: str, row: int) -> tuple[float, ...]:
-    parts = cell.replace(";", " ").split()
-    try:
-        times = tuple(float(p) for p in parts)
-    except ValueError:
+    times = tuple(parse_decimal(part) for part in cell.replace(";", " ").split())
+    if not all(t is not None and math.isfinite(t) and t >= 0.0 for t in times):
         raise InputDataError(
             source,
-            f"{cell!r}: expected times in seconds separated by spaces or ';'",
+            f"{cell!r}: expected times in seconds >= 0, plain decimals separated by spaces or ';'",
             row=row,
             column="mii_times_s",
-        ) from None
-    if not all(np.isfinite(t) and t >= 0.0 for t in times):
-        raise InputDataError(
-            source, f"{cell!r}: times must be finite and >= 0 s", row=row, column="mii_times_s"
         )
-    return times
+    return tuple(t for t in times if t is not None)
 
 
 def read_trials(
@@ -133,7 +131,12 @@ def read_trials(
     require_columns(table, REQUIRED_COLUMNS, source)
     ids = text_column(table, "trial_id", source)
     motions = text_column(table, "motion", source)
-    stances = float_column(table, "stance_deg", source)
+    stances = float_column(table, "stance_deg", source, limit=STANCE)
+    durations = (
+        float_column(table, "duration_s", source, limit=DURATION, allow_empty=True)
+        if "duration_s" in table
+        else np.full(len(table), np.nan)
+    )
     groups = text_column(table, "group", source, allow_empty=True) if "group" in table else None
     records: dict[str, RecordedShipMotion] = {}
     trials = []
@@ -147,10 +150,9 @@ def read_trials(
                     path.parent / motion, convention=convention
                 )
             ship = records[motion]
-        duration_cell = str(table["duration_s"].iloc[row]).strip() if "duration_s" in table else ""
-        duration = None
-        if duration_cell:
-            duration = float_column(table.iloc[[row]], "duration_s", source, minimum=0.0)[0]
+        duration = None if math.isnan(durations[row]) else float(durations[row])
+        if duration is not None:
+            check_trial_size(duration, f"{source}, row {row}, column 'duration_s'")
         deck = DeckMotion.from_stance_deg(ship, float(stances[row]), deck_point_in_ship_m)
         trials.append(
             TuningTrial(

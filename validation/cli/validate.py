@@ -13,6 +13,7 @@ import textwrap
 
 import pandas as pd
 
+from validation.cli import flag_types
 from validation.thesis.scoring import DEFAULT_WINDOW_S, check_window
 from validation.thesis.sea_trial import TABLE_PARTICIPANTS, load_miis, load_participants, load_runs
 from validation.thesis.thesis_tables import (
@@ -37,7 +38,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``rmp-pin validate``."""
     parser.add_argument(
         "--window-s",
-        type=float,
+        type=flag_types.number,
         default=DEFAULT_WINDOW_S,
         help="agreement window in seconds, the bound included (default: %(default)s, Thesis §5.5)",
     )

@@ -16,7 +16,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from rmp_pin.decimal_text import DECIMAL_SYNTAX, parse_decimal_cells
 from rmp_pin.exceptions import InputDataError
+from rmp_pin.limits import Limit
 
 #: File suffixes :func:`read_table` knows.
 TABLE_SUFFIXES = (".csv", ".parquet")
@@ -62,37 +64,66 @@ def require_columns(table: pd.DataFrame, columns: Iterable[str], source: str) ->
 
 
 def float_column(
-    table: pd.DataFrame, column: str, source: str, minimum: float | None = None
+    table: pd.DataFrame,
+    column: str,
+    source: str,
+    minimum: float | None = None,
+    limit: Limit | None = None,
+    allow_empty: bool = False,
 ) -> np.ndarray:
     """Return ``table[column]`` as finite floats, or name the first bad cell.
+
+    Text cells must be plain decimals (:func:`rmp_pin.decimal_text.parse_decimal`: no
+    ``1_0``, ``nan`` or ``inf``); cells of a numeric (Parquet) column are taken as they are.
 
     Args:
         table: The table.
         column: Column to convert.
         source: File or description used in the error.
         minimum: If given, the smallest allowed value.
+        limit: If given, the plausible range of the quantity (:mod:`rmp_pin.limits`).
+        allow_empty: Whether an empty (or missing) cell is allowed; it gives NaN.
 
     Raises:
-        InputDataError: For an empty, non-numeric, NaN or infinite cell, or one below ``minimum``.
+        InputDataError: For an empty, non-numeric, NaN or infinite cell, or one below
+            ``minimum`` or outside ``limit``.
     """
-    values = np.empty(len(table))
-    for row, cell in enumerate(table[column].tolist()):
-        try:
-            value = float(cell)
-        except (TypeError, ValueError):
-            raise InputDataError(
-                source, f"{cell!r} is not a number", row=row, column=column
-            ) from None
+    cells = table[column]
+    empty = np.zeros(len(cells), dtype=bool)
+    if allow_empty:
+        empty = np.array([_is_empty(cell) for cell in cells.tolist()], dtype=bool)
+    given = np.flatnonzero(~empty)
+    values = np.full(len(cells), np.nan)
+    values[given], bad = parse_decimal_cells(cells.iloc[given])
+    if bad is not None:
+        row = int(given[bad])
+        raise InputDataError(
+            source, f"{cells.iloc[row]!r} is not {DECIMAL_SYNTAX}", row=row, column=column
+        )
+    for row in given.tolist():
+        cell, value = cells.iloc[row], values[row]
         if not math.isfinite(value):
             raise InputDataError(
                 source, f"{cell!r} is not a finite number", row=row, column=column
             )
         if minimum is not None and value < minimum:
             raise InputDataError(
-                source, f"{value!r} is below the minimum {minimum!r}", row=row, column=column
+                source,
+                f"{value!r} is below the minimum {minimum!r}",
+                row=row,
+                column=column,
             )
-        values[row] = value
+        if limit is not None and not limit.contains(value):
+            raise InputDataError(
+                source, f"{cell!r} is outside {limit.allowed()}", row=row, column=column
+            )
     return values
+
+
+def _is_empty(cell: object) -> bool:
+    if cell is None or (isinstance(cell, float) and math.isnan(cell)):
+        return True
+    return isinstance(cell, str) and not cell.strip()
 
 
 def text_column(
