@@ -58,7 +58,7 @@ def _is_number(cell: object) -> bool:
 
 
 def parse_decimal_cells(
-    cells: pd.Series | pa.ChunkedArray | pa.Array,
+    cells: pd.Series | pa.ChunkedArray | pa.Array | NDArray[np.float64],
 ) -> tuple[NDArray[np.float64], int | None]:
     """A column of a table as floats, and the position of its first cell that is no number.
 
@@ -68,12 +68,15 @@ def parse_decimal_cells(
     column held by pyarrow is checked and converted without Python objects.
 
     Args:
-        cells: The column: a pandas Series, or a pyarrow array of strings (no nulls).
+        cells: The column: a pandas Series, a pyarrow array of strings (no nulls), or
+            a NumPy array of numbers (taken as it is).
 
     Returns:
         ``(values, first_bad)``: the floats (NaN where a cell is not a number) and the
         zero-based position of the first cell that is not a number, or ``None``.
     """
+    if isinstance(cells, np.ndarray):
+        return np.asarray(cells, dtype=float), None
     if isinstance(cells, pd.Series):
         if pd.api.types.is_bool_dtype(cells.dtype):
             return np.full(len(cells), np.nan), 0 if len(cells) else None

@@ -226,12 +226,17 @@ def _angle_columns(columns: list[Any], where: _Where) -> dict[str, str]:
     return chosen
 
 
-Column: TypeAlias = pd.Series | pa.ChunkedArray
-"""A column of the input: a DataFrame's, or a CSV file's as pyarrow strings."""
+Column: TypeAlias = pd.Series | NDArray[np.float64]
+"""A column of the input: a DataFrame's, or a CSV file's already read as numbers."""
 
 
 def _cell(values: Column, row: int) -> object:
-    return values[row].as_py() if isinstance(values, pa.ChunkedArray) else values.iloc[row]
+    return values[row] if isinstance(values, np.ndarray) else values.iloc[row]
+
+
+def _not_a_number(value: object) -> str:
+    what = "empty cell" if str(value).strip() == "" else "not a number"
+    return f"{what}: {_show(value)} (expected {DECIMAL_SYNTAX})"
 
 
 def _numeric_column(
@@ -242,11 +247,7 @@ def _numeric_column(
         raise where.error(f"holds booleans ({values.dtype}), not numbers", column=column)
     parsed, bad_row = parse_decimal_cells(values)
     if bad_row is not None:
-        value = _cell(values, bad_row)
-        what = "empty cell" if str(value).strip() == "" else "not a number"
-        raise where.error(
-            f"{what}: {_show(value)} (expected {DECIMAL_SYNTAX})", row=bad_row, column=column
-        )
+        raise where.error(_not_a_number(_cell(values, bad_row)), row=bad_row, column=column)
     bad = np.flatnonzero(~np.isfinite(parsed))
     if bad.size:
         row = int(bad[0])
@@ -333,14 +334,15 @@ def _check_rates(
     time_s: NDArray[np.float64], position: NDArray[np.float64], columns: list[str], where: _Where
 ) -> None:
     """Refuse a change between samples faster than any ship moves (a typo or a unit slip)."""
-    rate = np.diff(position, axis=0) / np.diff(time_s)[:, None]
-    for i, column in enumerate(columns):
+    step_s = np.diff(time_s)
+    for i, column in enumerate(columns):  # one column at a time: memory of one column
         limit = RECORD_LINEAR_RATE if i < 3 else RECORD_ANGULAR_RATE
-        fast = np.flatnonzero(np.abs(rate[:, i]) > limit.maximum)
+        rate = np.diff(position[:, i]) / step_s
+        fast = np.flatnonzero(np.abs(rate) > limit.maximum)
         if fast.size:
             row = int(fast[0]) + 1
             raise where.error(
-                f"changes at {rate[row - 1, i]:.6g} {limit.unit} since the previous sample, "
+                f"changes at {rate[row - 1]:.6g} {limit.unit} since the previous sample, "
                 f"beyond ±{limit.maximum:g} {limit.unit} ({limit.reason}): check this row "
                 f"and the previous one",
                 row=row,
@@ -376,21 +378,30 @@ class _Options:
             )
 
 
-def _read_csv_text(path: str | os.PathLike[str], source: str) -> tuple[list[Any], pa.Table]:
-    """The header and every cell as text, in pyarrow string columns named by position.
+def _read_csv_header(path: str | os.PathLike[str], source: str) -> list[Any]:
+    """The column names, as pandas names them (a repeated ``x`` is ``x.1``)."""
+    try:
+        return list(pd.read_csv(path, nrows=0, dtype=str).columns)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise InputDataError(source, f"not a readable CSV table: {exc}") from exc
 
-    The header is named as pandas names it (a repeated ``x`` is ``x.1``).
+
+def _read_csv_numbers(
+    path: str | os.PathLike[str], names: list[Any], where: _Where
+) -> tuple[dict[Any, NDArray[np.float64]], int]:
+    """Every column as float64, read in blocks of pyarrow strings.
+
+    Each block's cells are checked to be plain decimals and converted, so no Python
+    object per cell is made and only one block of text is held at a time.
 
     Blank lines are rows of empty cells, never skipped, so data row ``r`` stays on file
     line ``r + 2``; a line with too few or too many fields is an error naming it.
+
+    Returns:
+        The columns by name, and the number of data rows.
     """
     from pyarrow import csv as arrow_csv
 
-    unreadable = "not a readable CSV table"
-    try:
-        names = list(pd.read_csv(path, nrows=0, dtype=str).columns)
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise InputDataError(source, f"{unreadable}: {exc}") from exc
     positions = [str(i) for i in range(len(names))]
     invalid: list[Any] = []
 
@@ -398,8 +409,10 @@ def _read_csv_text(path: str | os.PathLike[str], source: str) -> tuple[list[Any]
         invalid.append(row)
         return "skip"
 
+    chunks: list[list[NDArray[np.float64]]] = [[] for _ in names]
+    n_rows = 0
     try:
-        table = arrow_csv.read_csv(
+        reader = arrow_csv.open_csv(
             path,
             read_options=arrow_csv.ReadOptions(
                 column_names=positions, skip_rows=1, use_threads=False
@@ -414,17 +427,30 @@ def _read_csv_text(path: str | os.PathLike[str], source: str) -> tuple[list[Any]
                 quoted_strings_can_be_null=False,
             ),
         )
+        for batch in reader:
+            if invalid:
+                first = invalid[0]
+                raise where.error(
+                    f"{first.actual_columns} field(s) where the header has "
+                    f"{first.expected_columns}: {first.text[:80]!r}",
+                    row=None if first.number is None else first.number - 2,
+                )
+            for i, name in enumerate(names):
+                text = batch.column(i)
+                values, bad = parse_decimal_cells(text)
+                if bad is not None:
+                    raise where.error(
+                        _not_a_number(text[bad].as_py()), row=n_rows + bad, column=str(name)
+                    )
+                chunks[i].append(values)
+            n_rows += batch.num_rows
     except pa.ArrowInvalid as exc:
-        raise InputDataError(source, f"{unreadable}: {exc}") from exc
-    if invalid:
-        first = invalid[0]
-        row = None if first.number is None else first.number - 2
-        raise _Where(source, True, pd.RangeIndex(0)).error(
-            f"{first.actual_columns} field(s) where the header has {first.expected_columns}: "
-            f"{first.text[:80]!r}",
-            row=row,
-        )
-    return names, table
+        raise InputDataError(where.source, f"not a readable CSV table: {exc}") from exc
+    empty = np.empty(0)
+    columns = {
+        name: np.concatenate(c) if c else empty for name, c in zip(names, chunks, strict=True)
+    }
+    return columns, n_rows
 
 
 def _extend_for_filter(
@@ -612,8 +638,9 @@ class RecordedShipMotion(ShipMotion):
     ) -> RecordedShipMotion:
         """Read a record from a CSV file with a header row, in the module's schema.
 
-        The cells are read as text into pyarrow string arrays (no Python object per
-        cell), checked to be plain decimals and converted to float64 column by column.
+        The file is read in blocks; each block's cells are pyarrow strings (no Python
+        object per cell), checked to be plain decimals and converted to float64, so
+        memory holds the numbers and one block of text.
 
         Args:
             path: The CSV file; it is the ``source`` in messages and :meth:`describe`.
@@ -629,14 +656,13 @@ class RecordedShipMotion(ShipMotion):
             ParameterError: An option is out of range.
         """
         source = str(path)
-        names, table = _read_csv_text(path, source)
-        columns = {name: table.column(i) for i, name in enumerate(names)}
+        options = _Options(convention, lowpass_hz, max_gap_s, keep_s)
+        options.check()
+        names = _read_csv_header(path, source)
+        _angle_columns(names, _Where(source, True, pd.RangeIndex(0)))
+        columns, n_rows = _read_csv_numbers(path, names, _Where(source, True, pd.RangeIndex(0)))
         return cls._from_columns(
-            names,
-            columns,
-            table.num_rows,
-            _Where(source, True, pd.RangeIndex(table.num_rows)),
-            _Options(convention, lowpass_hz, max_gap_s, keep_s),
+            names, columns, n_rows, _Where(source, True, pd.RangeIndex(n_rows)), options
         )
 
     @classmethod
@@ -652,13 +678,13 @@ class RecordedShipMotion(ShipMotion):
         angle_columns = _angle_columns(names, where)
         if n_rows < MIN_SAMPLES:
             raise where.error(f"{n_rows} sample(s): a record needs at least {MIN_SAMPLES}")
-        time_s = _numeric_column(table[TIME_COLUMN], TIME_COLUMN, where, RECORD_TIME)
+        # Each column leaves ``table`` as it is converted: memory holds one copy.
+        time_s = _numeric_column(table.pop(TIME_COLUMN), TIME_COLUMN, where, RECORD_TIME)
         columns = [*LINEAR_COLUMNS, *(angle_columns[a] for a in ANGULAR_DOFS)]
         position = np.empty((n_rows, 6))
         for i, column in enumerate(columns):
             limit = RECORD_DISPLACEMENT if i < 3 else None
-            position[:, i] = _numeric_column(table[column], column, where, limit)
-        del table  # the text columns of a CSV file are no longer needed
+            position[:, i] = _numeric_column(table.pop(column), column, where, limit)
         _check_times(time_s, options.max_gap_s, where)
         units: list[str] = []
         for i, angle in enumerate(ANGULAR_DOFS, start=3):
