@@ -7,7 +7,7 @@ user's table (ship motion records, TRIALS.csv, predicted MIIs) and number flags 
 command line — goes through :func:`parse_decimal` instead:
 
     optional sign, digits, optional fraction, optional exponent
-    (``12``, ``-0.5``, ``.5``, ``5.``, ``3e-4``, ``+1.25E+03``), spaces around it allowed.
+    (``12``, ``-0.5``, ``.5``, ``5.``, ``3e-4``, ``+1.25E+03``), spaces or tabs around it allowed.
 
 Anything else is not a number, with one message (:data:`DECIMAL_SYNTAX`) for every
 reader. NaN and inf are refused here, as text; a number too large for a float
@@ -35,15 +35,15 @@ DECIMAL_SYNTAX = (
 )
 """What every reader says a number must look like."""
 
-_DECIMAL = re.compile(rf"\s*{DECIMAL_REGEX}\s*")
-_DECIMAL_ANCHORED = rf"^\s*{DECIMAL_REGEX}\s*$"  # for pyarrow (RE2), same language
+_DECIMAL = re.compile(rf"[ \t]*{DECIMAL_REGEX}[ \t]*")
+_DECIMAL_ANCHORED = rf"^[ \t]*{DECIMAL_REGEX}[ \t]*$"  # for pyarrow (RE2), same language
 
 
 def parse_decimal(text: str) -> float | None:
     """The number ``text`` writes in plain decimal notation, or ``None`` if it is not one.
 
     Args:
-        text: The text as the user wrote it; spaces around the number are allowed.
+        text: The text as the user wrote it; spaces or tabs around the number are allowed.
 
     Returns:
         The float (``inf`` if the number is too large for a float), or ``None``.

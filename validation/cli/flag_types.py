@@ -19,7 +19,7 @@ from rmp_pin.decimal_text import DECIMAL_SYNTAX, parse_decimal
 from rmp_pin.exceptions import ParameterError
 from rmp_pin.limits import Limit
 
-_INTEGER = re.compile(r"\s*[+-]?[0-9]+\s*")
+_INTEGER = re.compile(r"[ \t]*[+-]?[0-9]+[ \t]*")
 
 
 def number(text: str) -> float:

@@ -20,6 +20,7 @@ from rmp_pin import (
     write_ship_motion_csv,
 )
 from rmp_pin.motion.deck_motion import euler_zyx_to_rotation
+from rmp_pin.motion.recorded_ship_motion import DEFAULT_LOWPASS_HZ
 
 RATE_HZ = 20.0
 STEP_S = 1.0 / RATE_HZ
@@ -461,3 +462,118 @@ def test_bad_option_raises_a_parameter_error_naming_it(
         RecordedShipMotion.from_dataframe(small_table, **options)
     assert info.value.field == field
     assert info.value.owner == "RecordedShipMotion"
+
+
+# --- Numbers as plain decimals, plausible ranges, trimming (issue #13) ---------------------
+
+
+def _write_with_cell(path: Path, table: pd.DataFrame, row: int, column: str, text: str) -> Path:
+    """``table`` as CSV with the cell (row, column) replaced by ``text`` as written."""
+    table.to_csv(path, index=False)
+    lines = path.read_text().splitlines()
+    cells = lines[row + 1].split(",")
+    cells[list(table.columns).index(column)] = text
+    lines[row + 1] = ",".join(cells)
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+@pytest.mark.parametrize("text", ["1_0", "+1_000.5", "\u0661", "nan", "-inf"])
+def test_a_cell_that_is_no_plain_decimal_is_an_error_naming_file_row_line_and_column(
+    tmp_path: Path, small_table: pd.DataFrame, text: str
+) -> None:
+    path = _write_with_cell(tmp_path / "sensor.csv", small_table, 5, "heave_m", text)
+    with pytest.raises(InputDataError) as info:
+        RecordedShipMotion.from_csv(path)
+    assert (info.value.source, info.value.row, info.value.column) == (str(path), 5, "heave_m")
+    assert f"not a number: {text!r}" in str(info.value)
+    assert "plain decimal" in str(info.value)
+    assert "line 7 of the file" in str(info.value)
+
+
+@pytest.mark.parametrize("column", ["surge_m", "heave_m"])
+def test_a_displacement_of_1e308_m_is_an_error_naming_its_row_and_column(
+    tmp_path: Path, small_table: pd.DataFrame, column: str
+) -> None:
+    path = _write_with_cell(tmp_path / "sensor.csv", small_table, 5, column, "1e308")
+    with pytest.raises(InputDataError) as info:
+        RecordedShipMotion.from_csv(path)
+    assert (info.value.row, info.value.column) == (5, column)
+    assert "-1000 ≤ value ≤ 1000 m" in str(info.value)
+
+
+def test_time_steps_of_a_nanosecond_are_an_error_naming_the_row(small_table: pd.DataFrame) -> None:
+    table = small_table.assign(time_s=np.arange(len(small_table)) * 1e-9)
+    with pytest.raises(InputDataError) as info:
+        RecordedShipMotion.from_dataframe(table, lowpass_hz=None)
+    assert (info.value.row, info.value.column) == (1, "time_s")
+    assert "0.0001 s" in str(info.value)
+
+
+def test_a_jump_faster_than_any_ship_moves_is_an_error_naming_its_row_and_column(
+    small_table: pd.DataFrame,
+) -> None:
+    table = small_table.copy()
+    table.loc[12, "sway_m"] += 100.0  # within ±1000 m, but 2000 m/s from row 11
+    with pytest.raises(InputDataError) as info:
+        RecordedShipMotion.from_dataframe(table, lowpass_hz=None)
+    assert (info.value.row, info.value.column) == (12, "sway_m")
+    assert "m/s since the previous sample" in str(info.value)
+
+
+def test_a_roll_beyond_57_degrees_in_a_degree_column_is_an_error(
+    small_table: pd.DataFrame,
+) -> None:
+    table = record_table(
+        small_table["time_s"].to_numpy(), small_table.iloc[:, 1:].to_numpy(), "deg"
+    )
+    table.loc[7, "roll_deg"] = 70.0
+    with pytest.raises(InputDataError) as info:
+        RecordedShipMotion.from_dataframe(table, lowpass_hz=None)
+    assert (info.value.row, info.value.column) == (7, "roll_deg")
+    assert "which no ship survives" in str(info.value)
+
+
+def test_a_line_with_too_many_fields_is_an_error_naming_its_line(
+    tmp_path: Path, small_table: pd.DataFrame
+) -> None:
+    path = _write_with_cell(tmp_path / "sensor.csv", small_table, 9, "yaw_rad", "0.1,0.2")
+    with pytest.raises(InputDataError) as info:
+        RecordedShipMotion.from_csv(path)
+    assert info.value.row == 9
+    assert "8 field(s) where the header has 7" in str(info.value)
+    assert "line 11 of the file" in str(info.value)
+
+
+@pytest.mark.parametrize("lowpass_hz", [DEFAULT_LOWPASS_HZ, None])
+@pytest.mark.parametrize("irregular", [False, True])
+def test_a_record_trimmed_to_the_span_in_use_gives_the_whole_records_motion_there(
+    lowpass_hz: float | None, irregular: bool
+) -> None:
+    rng = np.random.default_rng(7)
+    time_s, position = wave_samples(duration_s=600.0)
+    if irregular:  # resampled for the filter: the trimmed grid must be the whole one's
+        time_s = time_s + rng.uniform(-0.01, 0.01, time_s.size)
+        position = WAVES.displacements(time_s).position
+    position = position + 1e-3 * rng.standard_normal(position.shape)  # sensor noise
+    table = record_table(time_s, position)
+    whole = RecordedShipMotion.from_dataframe(table, lowpass_hz=lowpass_hz)
+    trimmed = RecordedShipMotion.from_dataframe(table, lowpass_hz=lowpass_hz, keep_s=60.0)
+    assert trimmed.time_s.size < 0.2 * whole.time_s.size  # memory follows the span used
+    assert trimmed.describe()["record_end_s"] == time_s[-1]
+    query_s = np.linspace(time_s[0], time_s[0] + 60.0, 3001)
+    got, expected = trimmed.displacements(query_s), whole.displacements(query_s)
+    for name in ("position", "velocity", "acceleration"):
+        scale = np.max(np.abs(getattr(expected, name)))
+        # The filter's memory of the cut end decays as exp(-2.4 f_c t): round-off after
+        # the 20-period margin (TRIM_MARGIN_FILTER_PERIODS).
+        np.testing.assert_allclose(
+            getattr(got, name), getattr(expected, name), rtol=0.0, atol=1e-12 * scale
+        )
+
+
+def test_keep_s_must_be_a_positive_span(small_table: pd.DataFrame) -> None:
+    for bad in (0.0, -1.0, np.inf):
+        with pytest.raises(ParameterError) as info:
+            RecordedShipMotion.from_dataframe(small_table, keep_s=bad)
+        assert info.value.field == "keep_s"
