@@ -63,12 +63,25 @@ Errors: bad input raises :class:`~rmp_pin.exceptions.InputDataError` naming the 
 (the header not counted, the DataFrame's positional row); for a CSV file the message
 also gives the line number an editor shows (header = line 1, so row ``r`` is line
 ``r + 2``; blank lines are rows, never skipped). Nothing is ever silently fixed: missing
-or unknown columns, both ``<angle>_deg`` and ``<angle>_rad``, non-numeric values, NaN or
-inf, non-increasing or duplicate times, a gap between samples over ``max_gap_s``
-(default :data:`DEFAULT_MAX_GAP_S` = 1.0 s), fewer than 4 samples, and radian columns
-whose size says degrees (roll or pitch beyond :data:`MAX_ROLL_PITCH_RAD` = 1.0 rad ≈ 57°,
-which no ship survives; a yaw step over 3π between samples, which is neither a ±180° wrap
-nor a ship's turn) are all errors. The input DataFrame is never modified.
+or unknown columns, both ``<angle>_deg`` and ``<angle>_rad``, a line with too few or too
+many fields, a cell that is not a plain decimal (:mod:`rmp_pin.decimal_text`: ``1_0``,
+``nan``, ``inf`` are refused as text; NaN or inf in a numeric DataFrame column too),
+non-increasing or duplicate times, a time step under 1e-4 s, a gap between samples over
+``max_gap_s`` (default :data:`DEFAULT_MAX_GAP_S` = 1.0 s), fewer than 4 samples, values
+outside the plausible ranges of :mod:`rmp_pin.limits` (times within ±1e10 s,
+displacements within ±1000 m, roll and pitch within ±:data:`MAX_ROLL_PITCH_RAD` = 1.0 rad
+≈ 57° in either unit, which no ship survives, yaw within ±1e5 rad; a change between
+consecutive samples faster than 50 m/s or 2π rad/s), and radian columns whose size says
+degrees (roll or pitch beyond 1 rad; a yaw step over 3π between samples, which is neither
+a ±180° wrap nor a ship's turn) are all errors. The input DataFrame is never modified.
+
+Memory: a CSV file is read in blocks of pyarrow strings converted to float64 (no Python
+object per cell); every row is checked, but with ``keep_s`` only the samples that the
+span in use needs — plus a margin of :data:`TRIM_MARGIN_FILTER_PERIODS` filter periods and
+:data:`TRIM_MARGIN_SAMPLES` samples — are filtered and splined. The filter's grid and
+rate are decided on the whole record, so the motion over ``[t0, t0 + keep_s]`` is the
+untrimmed one's to round-off (a 10⁶-row record with ``rmp-pin simulate --duration 20``:
+peak RSS 1.38 GB before, 0.44 GB with both).
 """
 
 from __future__ import annotations
