@@ -75,9 +75,12 @@ class OutputPathError(RmpPinError, OSError):
     Attributes:
         path: The output path the user asked for.
         reason: What the operating system said.
+        flag: The command-line flag that gave ``path`` (empty if none).
     """
 
-    def __init__(self, path: str, reason: str) -> None:
+    def __init__(self, path: str, reason: str, flag: str = "") -> None:
         self.path = path
         self.reason = reason
-        super().__init__(f"cannot write {path}: {reason}")
+        self.flag = flag
+        shown = repr(path) if path == "" else path
+        super().__init__(f"cannot write {shown}{f' ({flag})' if flag else ''}: {reason}")

@@ -24,8 +24,10 @@ Time-series schema (one row per control instant; all float64 except ``strategy``
   constraint is active): float64, or string for text values.
 
 Files in a trial folder: ``timeseries.parquet`` (or ``.csv``), ``events.csv``,
-``metadata.json``. A new folder appears whole (one rename); over an existing one each file
-is replaced whole (:func:`rmp_pin.atomic.atomic_path`).
+``metadata.json`` and the manifest :data:`rmp_pin.atomic.MANIFEST_NAME`. A new folder
+appears whole (one rename); over a previous trial each file is replaced whole and the
+previous format's time series removed, and nothing else in the folder is touched
+(:func:`rmp_pin.atomic.atomic_path`).
 """
 
 from __future__ import annotations
@@ -45,6 +47,12 @@ from rmp_pin.atomic import atomic_path
 from rmp_pin.controller import STRATEGIES
 from rmp_pin.exceptions import InputDataError, ParameterError
 from rmp_pin.mii import EVENT_COLUMNS, EVENT_KINDS
+
+TRIAL_OWNER = "trial"
+"""Owner of a trial folder's files in its manifest (:mod:`rmp_pin.atomic`)."""
+
+TRIAL_FILES = ("timeseries.parquet", "timeseries.csv", "events.csv", "metadata.json")
+"""The files of a trial folder that :meth:`Trial.load` reads."""
 
 Q_COLUMNS = (
     "q_ankle_roll_rad",
@@ -189,7 +197,7 @@ class Trial:
         }
 
     def save(self, folder: str | os.PathLike[str], *, format: str = "parquet") -> Path:
-        """Write the trial to ``folder`` (created; existing trial files replaced).
+        """Write the trial to ``folder``: new, empty, or a previous trial (its files replaced).
 
         Args:
             folder: Output folder.
@@ -198,7 +206,7 @@ class Trial:
         if format not in ("parquet", "csv"):
             raise ParameterError("format", format, '"parquet" or "csv"', "Trial.save")
         target = Path(folder)
-        with atomic_path(target) as tmp:
+        with atomic_path(target, owner=TRIAL_OWNER) as tmp:
             tmp.mkdir(parents=True)
             if format == "parquet":
                 self.timeseries.to_parquet(tmp / "timeseries.parquet", index=False)
@@ -209,10 +217,6 @@ class Trial:
                 json.dumps(self.metadata, indent=2, sort_keys=True, default=_json_default),
                 encoding="utf-8",
             )
-        if format == "parquet":
-            (target / "timeseries.csv").unlink(missing_ok=True)
-        else:
-            (target / "timeseries.parquet").unlink(missing_ok=True)
         return target
 
     @classmethod

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import math
-from pathlib import Path
 
 import pandas as pd
 
@@ -20,7 +19,7 @@ from controllers.registry import make_setup
 from rmp_pin.atomic import atomic_path, check_writable
 from rmp_pin.exceptions import ParameterError
 from validation.cli.deck_options import add_deck_arguments, deck_motion_from_args
-from validation.studies.compare import compare_controllers
+from validation.studies.compare import COMPARISON_OWNER, compare_controllers
 
 NAME = "compare"
 HELP = "compare balance controllers (e.g. vmc,qp) on the same deck: MIIs, COP, torques, µs/step"
@@ -80,6 +79,13 @@ def stances_deg(tokens: list[str]) -> list[float]:
 
 def run(args: argparse.Namespace) -> int:
     """Compare, print the table, write the files."""
+    out = check_writable(
+        args.out,
+        folder=True,
+        flag="--out",
+        owner=COMPARISON_OWNER,
+        inputs=[("MOTION.csv", args.motion)],
+    )
     if args.duration is not None and not (args.duration > 0 and math.isfinite(args.duration)):
         raise ParameterError("--duration", args.duration, "a finite number of seconds > 0")
     names = [name.strip() for name in args.controllers.split(",") if name.strip()]
@@ -89,7 +95,6 @@ def run(args: argparse.Namespace) -> int:
             raise ParameterError("--stance-deg", stance, "finite angles in degrees")
     for name in names:
         make_setup(args.model, name)
-    check_writable(args.out, folder=True)
     results = []
     for stance in args.stance_deg:
         deck = deck_motion_from_args(args, stance_deg=stance, duration_s=args.duration or 300.0)
@@ -100,11 +105,10 @@ def run(args: argparse.Namespace) -> int:
         print(result.table())
         print()
         results.append((stance, result))
-    out = Path(args.out)
     if len(results) == 1:
         results[0][1].save(out, format=args.format)
     else:
-        with atomic_path(out) as tmp:
+        with atomic_path(out, owner=COMPARISON_OWNER) as tmp:
             tmp.mkdir(parents=True)
             for stance, result in results:
                 result.save(tmp / f"stance_{stance:g}", format=args.format)

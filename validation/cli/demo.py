@@ -7,14 +7,21 @@ import time
 
 from tqdm import tqdm
 
-from rmp_pin.atomic import check_writable
+from rmp_pin.atomic import check_writable, claim_output_folder
 from rmp_pin.exceptions import ParameterError
+from rmp_pin.trial import TRIAL_OWNER
 from validation.cli.deck_options import (
     add_deck_arguments,
     deck_point_from_args,
     ship_motion_from_args,
 )
-from validation.studies.demo import SCENE_FILE, demo_tasks, mii_count_table, run_demo
+from validation.studies.demo import (
+    DEMO_OWNER,
+    SCENE_FILE,
+    demo_tasks,
+    mii_count_table,
+    run_demo,
+)
 
 NAME = "demo"
 HELP = "5-minute IP and RMP trials at 0°, 45° and 90° on the built-in sea; MII counts"
@@ -47,11 +54,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the six trials (each written, with its scene and plots, by its worker)."""
+    out = check_writable(
+        args.out, folder=True, flag="--out", owner=DEMO_OWNER, inputs=[("MOTION.csv", args.motion)]
+    )
     if args.motion:
         args.deck = None
     if args.workers is not None and args.workers < 1:
         raise ParameterError("--workers", args.workers, "a whole number >= 1")
-    out = check_writable(args.out, folder=True)
     ship = ship_motion_from_args(args, duration_s=args.duration)
     tasks = demo_tasks(
         ship,
@@ -60,6 +69,9 @@ def run(args: argparse.Namespace) -> int:
         out=out,
         render_fps=None if args.no_render else args.fps,
     )
+    for task in tasks:  # each trial folder is new or a previous trial
+        check_writable(out / task.name, folder=True, flag="--out", owner=TRIAL_OWNER)
+    claim_output_folder(out, DEMO_OWNER)
     start = time.perf_counter()
     with tqdm(total=len(tasks), unit="trial", desc="demo", leave=False) as bar:
         trials = run_demo(tasks, workers=args.workers, on_done=lambda _: bar.update(1))

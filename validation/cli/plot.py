@@ -8,9 +8,17 @@ strategy, MIIs marked) into ``--output-dir`` (default: the trial folder).
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
-from rmp_pin.trial import Trial
-from validation.render.trial_plots import PlotSize, plot_trial
+from rmp_pin.atomic import check_writable
+from rmp_pin.trial import TRIAL_FILES, Trial
+from validation.render.trial_plots import (
+    PLOTS_OWNER,
+    TIME_SERIES_FILE,
+    TOP_VIEW_FILE,
+    PlotSize,
+    plot_trial,
+)
 
 NAME = "plot"
 HELP = "Plot a saved trial: ICP/COP top view and joints/strategy over time, as PNG files."
@@ -44,8 +52,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Load the trial and write the plots."""
+    folder = args.trial if args.output_dir is None else args.output_dir
+    check_writable(folder, folder=True, flag="--output-dir")
+    inputs = [("TRIAL_DIR", Path(args.trial) / name) for name in TRIAL_FILES]
+    for name in (TOP_VIEW_FILE, TIME_SERIES_FILE):
+        check_writable(
+            Path(folder) / name,
+            folder=False,
+            flag="--output-dir",
+            owner=PLOTS_OWNER,
+            inputs=inputs,
+        )
     size = PlotSize(args.width, args.height, args.dpi)
     trial = Trial.load(args.trial)
-    for path in plot_trial(trial, args.output_dir or args.trial, size):
+    for path in plot_trial(trial, folder, size):
         print(f"Written {path}")
     return 0

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from rmp_pin.atomic import atomic_path
+from rmp_pin.atomic import atomic_path, check_writable
 from validation.studies.push_recovery import DIRECTIONS, PushRecoverySettings, push_recovery_table
 
 NAME = "push-recovery"
@@ -42,6 +42,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Print the table: direction, IP and RMP largest push [N·s], RMP/IP ratio."""
+    if args.csv is not None:
+        check_writable(args.csv, folder=False, flag="--csv")
     settings = PushRecoverySettings(window_s=args.window_s, tolerance_ns=args.tolerance)
     directions = tuple(args.direction) if args.direction else tuple(DIRECTIONS)
     table = push_recovery_table(directions, settings, controller=args.controller)
@@ -50,7 +52,7 @@ def run(args: argparse.Namespace) -> int:
             index=False, float_format=lambda x: f"{x:.1f}" if abs(x) >= 10 else f"{x:.3f}"
         )
     )
-    if args.csv:
+    if args.csv is not None:
         target = Path(args.csv)
         with atomic_path(target) as tmp:
             table.to_csv(tmp, index=False)

@@ -18,8 +18,9 @@ import sys
 import tempfile
 from pathlib import Path
 
+from rmp_pin.atomic import check_writable
 from rmp_pin.exceptions import ParameterError
-from rmp_pin.trial import Trial
+from rmp_pin.trial import TRIAL_FILES, Trial
 from validation.render.frame_span import FrameSpan
 from validation.render.headless_browser import CHROMIUM_NAMES, check_size, find_program
 from validation.render.meshcat_html import write_meshcat_html
@@ -82,8 +83,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Build the scene, write the HTML, then record the PNG and MP4 if asked."""
-    if not (args.html or args.png or args.mp4):
+    outputs = {"--html": args.html, "--png": args.png, "--mp4": args.mp4}
+    if all(path is None for path in outputs.values()):
         raise ParameterError("output", None, "at least one of --html, --png, --mp4", NAME)
+    inputs = [("TRIAL_DIR", Path(args.trial) / name) for name in TRIAL_FILES]
+    for flag, path in outputs.items():
+        if path is not None:
+            check_writable(path, folder=False, flag=flag, inputs=inputs)
     if args.png or args.mp4:
         check_size(args.width, args.height, NAME)
         find_program(CHROMIUM_NAMES)  # fail before any work when a program is missing

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import argparse
 
-from rmp_pin.atomic import atomic_path
+from rmp_pin.atomic import atomic_path, check_writable
 from validation.thesis.score_predictions import score_predictions
 from validation.thesis.scoring import DEFAULT_WINDOW_S
 
@@ -51,6 +51,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Score, print the table and write it if asked; bad input raises before any output."""
+    if args.output is not None:
+        check_writable(
+            args.output,
+            folder=False,
+            flag="--output",
+            inputs=[("PREDICTED", args.predicted), ("OBSERVED", args.observed)],
+        )
     scores = score_predictions(
         args.predicted,
         args.observed,
@@ -67,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
             na_rep="—",
         )
     )
-    if args.output:
+    if args.output is not None:
         with atomic_path(args.output) as path:
             scores.to_csv(path, index=False, float_format="%.6g")
         print(f"Written to {args.output}")

@@ -11,6 +11,7 @@ from tqdm import tqdm
 from controllers.registry import make_setup
 from rmp_pin.atomic import check_writable
 from rmp_pin.exceptions import ParameterError
+from rmp_pin.trial import TRIAL_OWNER
 from validation.cli.deck_options import add_deck_arguments, deck_motion_from_args
 from validation.studies.trials import DEFAULT_DURATION_S, default_duration_s, run_trial
 
@@ -68,10 +69,16 @@ def format_summary(summary: dict[str, object], out: Path) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Simulate, save, summarise."""
+    out = check_writable(
+        args.out,
+        folder=True,
+        flag="--out",
+        owner=TRIAL_OWNER,
+        inputs=[("MOTION.csv", args.motion)],
+    )
     if args.duration is not None and not (args.duration > 0 and math.isfinite(args.duration)):
         raise ParameterError("--duration", args.duration, "a finite number of seconds > 0")
     make_setup(args.model, args.controller)  # unknown names fail before any work
-    out = check_writable(args.out, folder=True)
     deck = deck_motion_from_args(args, duration_s=args.duration or DEFAULT_DURATION_S)
     duration = args.duration or default_duration_s(deck.ship_motion)
     ticks = round(duration / 0.01)

@@ -18,6 +18,7 @@ from validation.render.operability_plot import DEFAULT_CRITERION_MII_PER_MINUTE,
 from validation.studies.sweep import (
     DEFAULT_PEAK_PERIOD_S,
     SWEEP_MODELS,
+    SWEEP_OWNER,
     parse_axis,
     run_sweep,
     sweep_tasks,
@@ -117,7 +118,7 @@ def run(args: argparse.Namespace) -> int:
     """Run the sweep, write the table and the plot, print a summary."""
     if not (args.criterion > 0.0 and math.isfinite(args.criterion)):
         raise ParameterError("--criterion", args.criterion, "a finite MII rate per minute > 0")
-    check_writable(args.out, folder=True)
+    check_writable(args.out, folder=True, flag="--out", owner=SWEEP_OWNER)
     models = [m.strip() for m in args.models.split(",") if m.strip()]
     for model in models:
         if model not in SWEEP_MODELS:
@@ -146,6 +147,7 @@ def run(args: argparse.Namespace) -> int:
         outcome.table,
         os.path.join(args.out, "operability.png"),
         criterion_mii_per_minute=args.criterion,
+        owner=SWEEP_OWNER,
     )
     print(
         f"{len(outcome.ran)} tasks simulated, {len(outcome.skipped)} already done; "

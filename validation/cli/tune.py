@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from rmp_pin.atomic import atomic_path
+from rmp_pin.atomic import atomic_path, check_writable
 from rmp_pin.exceptions import InputDataError
 from rmp_pin.motion.deck_motion import DeckMotion
 from rmp_pin.motion.recorded_ship_motion import RecordedShipMotion
@@ -171,8 +171,18 @@ def _format_scores(title: str, scores: pd.DataFrame) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Read, split, tune, score, print (and write the evaluations)."""
+    if args.out is not None:
+        check_writable(args.out, folder=False, flag="--out", inputs=[("TRIALS.csv", args.trials)])
     point = parse_triple(args.deck_point_m, "--deck-point-m")
     trials = read_trials(args.trials, args.model, args.convention, point)
+    if args.out is not None:  # nor any motion record TRIALS.csv names
+        motions = text_column(read_table(args.trials), "motion", args.trials)
+        records = [
+            ("a motion of TRIALS.csv", Path(args.trials).parent / motion)
+            for motion in motions
+            if motion != "regular"
+        ]
+        check_writable(args.out, folder=False, flag="--out", inputs=records)
     test: tuple[TuningTrial, ...]
     if args.test_fraction is None:
         train, test = tuple(trials), ()
@@ -221,7 +231,7 @@ def run(args: argparse.Namespace) -> int:
                 ),
             )
         )
-    if args.out:
+    if args.out is not None:
         with atomic_path(args.out) as tmp:
             result.evaluations.to_csv(tmp, index=False)
         print(f"\nevaluations written to {args.out}")

@@ -13,6 +13,7 @@ import textwrap
 
 import pandas as pd
 
+from rmp_pin.atomic import check_writable
 from validation.thesis.scoring import DEFAULT_WINDOW_S, check_window
 from validation.thesis.sea_trial import TABLE_PARTICIPANTS, load_miis, load_participants, load_runs
 from validation.thesis.thesis_tables import (
@@ -50,13 +51,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Print the comparison; write the report if asked."""
+    if args.report is not None:  # before any work; matplotlib only when a report is asked
+        from validation.thesis.report import REPORT_OWNER, write_report
+
+        check_writable(args.report, folder=True, flag="--report", owner=REPORT_OWNER)
     window_s = check_window(args.window_s)
     comparison = compare_tables(window_s)
     langlois = compare_with_langlois(window_s)
     print(render(comparison, langlois, window_s))
-    if args.report:
-        from validation.thesis.report import write_report
-
+    if args.report is not None:
         path = write_report(args.report, window_s=window_s)
         print(f"\nReport written to {path}")
     return 0

@@ -187,9 +187,15 @@ def meshcat_html(scene: Scene, *, play: bool = True) -> str:
     )
 
 
-def write_meshcat_html(scene: Scene, path: str | os.PathLike[str], *, play: bool = True) -> Path:
-    """Write :func:`meshcat_html` to ``path`` atomically and return the path."""
+def write_meshcat_html(
+    scene: Scene, path: str | os.PathLike[str], *, play: bool = True, owner: str | None = None
+) -> Path:
+    """Write :func:`meshcat_html` to ``path`` atomically and return the path.
+
+    ``owner``: the output that writes it (:func:`rmp_pin.atomic.atomic_path`); ``None``
+    when the user named ``path``.
+    """
     target = Path(path)
-    with atomic_path(target) as tmp:
+    with atomic_path(target, owner=owner) as tmp:
         tmp.write_text(meshcat_html(scene, play=play), encoding="utf-8")
     return target

@@ -39,6 +39,7 @@ def plot_operability(
     *,
     criterion_mii_per_minute: float = DEFAULT_CRITERION_MII_PER_MINUTE,
     title: str | None = None,
+    owner: str | None = None,
 ) -> Path:
     """Draw the operability polar plot of a sweep table and save it as PNG.
 
@@ -48,6 +49,8 @@ def plot_operability(
         path: The PNG file to write (written atomically).
         criterion_mii_per_minute: The criterion circle [MII/min], > 0.
         title: The figure's title; default names the duration.
+        owner: The output that writes it (:func:`rmp_pin.atomic.atomic_path`); ``None``
+            when the user named ``path``.
 
     Returns:
         The path written.
@@ -132,7 +135,7 @@ def plot_operability(
     rows_of_legend = -(-len(labels) // ncol)
     fig.subplots_adjust(top=0.80, bottom=0.06 + 0.035 * rows_of_legend)
     target = Path(path)
-    with atomic_path(target) as tmp:
+    with atomic_path(target, owner=owner) as tmp:
         fig.savefig(tmp, format="png", dpi=120)
     plt.close(fig)
     return target

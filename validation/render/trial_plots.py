@@ -26,7 +26,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
 from scipy.spatial.transform import Rotation
 
-from rmp_pin.atomic import atomic_path
+from rmp_pin.atomic import atomic_path, check_writable
 from rmp_pin.exceptions import ParameterError
 from rmp_pin.person.parameters import SupportRectangle
 from rmp_pin.trial import Trial
@@ -34,6 +34,8 @@ from validation.render.scene import parameters_of
 
 TOP_VIEW_FILE = "top_view.png"
 TIME_SERIES_FILE = "time_series.png"
+PLOTS_OWNER = "plots"
+"""Owner of the plots in their folder's manifest (:mod:`rmp_pin.atomic`)."""
 
 #: Order of the strategies on the strategy axis, weakest to strongest reaction.
 STRATEGY_ORDER = ("hold", "ankle", "ankle_hip")
@@ -169,17 +171,22 @@ def plot_trial(
 ) -> list[Path]:
     """Write :data:`TOP_VIEW_FILE` and :data:`TIME_SERIES_FILE` into ``folder``.
 
+    Each replaces only a plot rmp-pin wrote there before (:mod:`rmp_pin.atomic`); both are
+    checked before either is written.
+
     Returns:
         The two paths written.
     """
     size = size or PlotSize()
+    for name in (TOP_VIEW_FILE, TIME_SERIES_FILE):
+        check_writable(Path(folder) / name, folder=False, owner=PLOTS_OWNER)
     written = []
     for name, figure in (
         (TOP_VIEW_FILE, top_view_figure(trial, size)),
         (TIME_SERIES_FILE, time_series_figure(trial, size)),
     ):
         target = Path(folder) / name
-        with atomic_path(target) as tmp:
+        with atomic_path(target, owner=PLOTS_OWNER) as tmp:
             figure.savefig(tmp, dpi=size.dpi, format="png")
         written.append(target)
     return written

@@ -63,6 +63,9 @@ from rmp_pin.trial import Trial
 from validation.studies.trials import run_setup
 from validation.thesis.scoring import check_window
 
+COMPARISON_OWNER = "comparison"
+"""Owner of a comparison's files in its folder's manifest (:mod:`rmp_pin.atomic`)."""
+
 SUMMARY_COLUMNS: dict[str, str] = {
     "controller": "string",
     "model": "string",
@@ -195,9 +198,10 @@ class ComparisonResult:
     def save(self, folder: str | os.PathLike[str], *, format: str = "parquet") -> Path:
         """Write ``summary.csv``, ``matched_events.csv`` and one trial folder per controller.
 
-        The folder is written atomically (all or nothing).
+        The folder is written atomically (all or nothing); it must be new, empty or a
+        previous comparison, whose own files only are replaced (:mod:`rmp_pin.atomic`).
         """
-        with atomic_path(folder) as tmp:
+        with atomic_path(folder, owner=COMPARISON_OWNER) as tmp:
             tmp.mkdir(parents=True)
             self.summaries.to_csv(tmp / "summary.csv", index=False, float_format="%.6g")
             self.matched_events.to_csv(

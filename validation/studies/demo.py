@@ -142,6 +142,8 @@ def mii_count_table(trials: dict[str, Trial], tasks: Sequence[DemoTask]) -> pd.D
 
 
 SCENE_FILE = "scene.html"
+DEMO_OWNER = "demo"
+"""Owner of the demo's folder and scenes in their manifests (:mod:`rmp_pin.atomic`)."""
 
 
 def write_trial_files(
@@ -163,6 +165,6 @@ def write_trial_files(
     from validation.render.trial_plots import plot_trial
 
     scene = Scene.from_trial(trial, FrameSpan.of_trial(trial, fps=render_fps), title=name)
-    written.append(write_meshcat_html(scene, folder / SCENE_FILE))
+    written.append(write_meshcat_html(scene, folder / SCENE_FILE, owner=DEMO_OWNER))
     written.extend(plot_trial(trial, folder))
     return written

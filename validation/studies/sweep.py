@@ -66,7 +66,7 @@ from pathlib import Path
 import pandas as pd
 from threadpoolctl import threadpool_limits
 
-from rmp_pin.atomic import atomic_path
+from rmp_pin.atomic import atomic_path, claim_output_folder
 from rmp_pin.exceptions import ParameterError, SimulationError
 from rmp_pin.mii import EVENT_KINDS
 from rmp_pin.motion.deck_motion import DeckMotion
@@ -101,6 +101,8 @@ DEFAULT_PEAK_PERIOD_S = 9.0
 
 TASKS_FOLDER = "tasks"
 TABLE_NAME = "sweep.parquet"
+SWEEP_OWNER = "sweep"
+"""Owner of a sweep's files in its folder's manifest (:mod:`rmp_pin.atomic`)."""
 
 
 @dataclass(frozen=True)
@@ -266,7 +268,7 @@ def task_path(out_dir: str | Path, task: SweepTask) -> Path:
 
 
 def _store(out_dir: Path, task: SweepTask, row: dict[str, object]) -> None:
-    with atomic_path(task_path(out_dir, task)) as tmp:
+    with atomic_path(task_path(out_dir, task), owner=SWEEP_OWNER, root=out_dir) as tmp:
         _frame([row]).to_parquet(tmp, index=False)
 
 
@@ -318,7 +320,8 @@ def run_sweep(
             "tasks", len(ids), "distinct tasks (an axis repeats a value)", "run_sweep"
         )
     out = Path(out_dir)
-    (out / TASKS_FOLDER).mkdir(parents=True, exist_ok=True)
+    claim_output_folder(out, SWEEP_OWNER)
+    (out / TASKS_FOLDER).mkdir(exist_ok=True)
     pending = [task for task in tasks if not task_path(out, task).exists()]
     skipped = tuple(task.task_id for task in tasks if task not in pending)
     failures: list[str] = []
@@ -355,7 +358,7 @@ def merge_task_files(out_dir: str | Path, tasks: Sequence[SweepTask]) -> pd.Data
     table = table.sort_values(
         ["model", "hs_m", "heading_deg", "stance_deg"], kind="stable", ignore_index=True
     )
-    with atomic_path(out / TABLE_NAME) as tmp:
+    with atomic_path(out / TABLE_NAME, owner=SWEEP_OWNER) as tmp:
         table.to_parquet(tmp, index=False)
     return table
 

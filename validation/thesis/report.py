@@ -40,6 +40,9 @@ from .thesis_tables import (
     load_printed_tables,
 )
 
+REPORT_OWNER = "report"
+"""Owner of the report's files in its folder's manifest (:mod:`rmp_pin.atomic`)."""
+
 #: Size of every figure [px]; the tests check it.
 BAR_CHART_SIZE_PX = (800, 400)
 TIMELINE_SIZE_PX = (800, 180)
@@ -185,7 +188,8 @@ def write_report(directory: str | os.PathLike[str], window_s: float = DEFAULT_WI
     """Write ``report.html`` and ``figures/`` to ``directory``; return the HTML path.
 
     Nothing is left half-written: the report is built in a temporary folder and
-    moved into ``directory`` only once complete.
+    moved into ``directory`` only once complete. ``directory`` must be new, empty or a
+    previous report; only the report's own files are replaced (:mod:`rmp_pin.atomic`).
     """
     window_s = check_window(window_s)
     target = Path(directory)
@@ -193,7 +197,7 @@ def write_report(directory: str | os.PathLike[str], window_s: float = DEFAULT_WI
     langlois = compare_with_langlois(window_s)
     miis = load_miis()
     runs_with_miis = [r for r in load_runs()["run_id"] if (miis["run_id"] == r).any()]
-    with atomic_path(target) as folder:
+    with atomic_path(target, owner=REPORT_OWNER) as folder:
         figures = folder / "figures"
         figures.mkdir(parents=True)
         chart = figures / "pct_cor_by_participant.png"

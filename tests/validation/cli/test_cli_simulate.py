@@ -6,6 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from rmp_pin.atomic import MANIFEST_NAME
 from rmp_pin.motion.recorded_ship_motion import write_ship_motion_csv
 from rmp_pin.trial import Trial
 from validation.cli.main import main
@@ -37,6 +38,7 @@ def test_simulate_writes_the_trial_and_prints_a_summary(tmp_path, capsys):
     )
     assert status == 0
     assert sorted(p.name for p in out.iterdir()) == [
+        MANIFEST_NAME,
         "events.csv",
         "metadata.json",
         "timeseries.parquet",
@@ -129,7 +131,7 @@ def test_a_motion_file_and_a_builtin_deck_together_are_refused(tmp_path):
 def test_demo_runs_ip_and_rmp_at_three_stances(tmp_path, capsys):
     out = tmp_path / "demo"
     assert main(["demo", "--duration", "3", "--workers", "1", "--out", str(out)]) == 0
-    names = sorted(p.name for p in out.iterdir())
+    names = sorted(p.name for p in out.iterdir() if p.is_dir())
     assert names == ["ip-0deg", "ip-45deg", "ip-90deg", "rmp-0deg", "rmp-45deg", "rmp-90deg"]
     printed = capsys.readouterr().out
     assert "ip" in printed and "rmp" in printed and "MII counts" in printed
@@ -145,8 +147,9 @@ def test_demo_without_rendering_writes_only_the_trials(tmp_path):
     assert (
         main(["demo", "--duration", "1", "--workers", "2", "--no-render", "--out", str(out)]) == 0
     )
-    for folder in out.iterdir():
+    for folder in (p for p in out.iterdir() if p.is_dir()):
         assert sorted(p.name for p in folder.iterdir()) == [
+            MANIFEST_NAME,
             "events.csv",
             "metadata.json",
             "timeseries.parquet",
