@@ -1,0 +1,612 @@
+"""Bad input × command (issue #13): every case is refused cleanly and touches nothing.
+
+Each case runs ``rmp-pin`` in-process (:func:`validation.cli.main.main`) in a fresh folder
+holding a motion record, a saved trial, MII tables and a tuning table, plus what the case
+adds, and asserts: exit status 2; no traceback on standard error; a message naming the
+file or flag at fault; nothing written (every file and folder of the working folder, the
+inputs included, byte-identical afterwards, and nothing new).
+
+The cases are grouped by the kind of bad input. Lists named after a defect that another
+change fixes are empty on purpose: fill them when that fix merges.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from rmp_pin.motion.recorded_ship_motion import write_ship_motion_csv
+from validation.cli.main import main
+
+Setup = Callable[[Path], None]
+
+
+@dataclass(frozen=True)
+class Case:
+    """One bad command line.
+
+    Attributes:
+        id: The test id.
+        argv: The arguments after ``rmp-pin``, run in the working folder.
+        names: Texts the error message must contain (the file, flag, row or column).
+        setup: What to add to the working folder first, if anything.
+    """
+
+    id: str
+    argv: tuple[str, ...]
+    names: tuple[str, ...]
+    setup: Setup | None = None
+
+
+def case(id: str, argv: str | list[str], *names: str, setup: Setup | None = None) -> Case:
+    """A :class:`Case`; ``argv`` as one string is split on spaces."""
+    return Case(id, tuple(argv.split() if isinstance(argv, str) else argv), names, setup)
+
+
+# --- what cases add to the working folder ---------------------------------------------------
+
+
+def write(name: str, content: str | bytes) -> Setup:
+    def setup(folder: Path) -> None:
+        path = folder / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        if isinstance(content, bytes):
+            path.write_bytes(content)
+        else:
+            path.write_text(content, encoding="utf-8")
+
+    return setup
+
+
+def copy(source: str, name: str) -> Setup:
+    def setup(folder: Path) -> None:
+        (folder / name).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(folder / source, folder / name)
+
+    return setup
+
+
+def folder(name: str) -> Setup:
+    return lambda root: (root / name).mkdir(parents=True)
+
+
+def edited_motion(name: str, edit: Callable[[pd.DataFrame], None]) -> Setup:
+    """``ship.csv`` with ``edit`` applied, written as ``name``."""
+
+    def setup(root: Path) -> None:
+        table = pd.read_csv(root / "ship.csv")
+        edit(table)
+        table.to_csv(root / name, index=False)
+
+    return setup
+
+
+def edited_trial(edit: Callable[[pd.DataFrame], None]) -> Setup:
+    """The saved trial with ``edit`` applied to its time series."""
+
+    def setup(root: Path) -> None:
+        path = root / "trial" / "timeseries.parquet"
+        table = pd.read_parquet(path)
+        edit(table)
+        table.to_parquet(path, index=False)
+
+    return setup
+
+
+def remove(name: str) -> Setup:
+    return lambda root: (root / name).unlink()
+
+
+def fifo(name: str) -> Setup:
+    return lambda root: os.mkfifo(root / name)
+
+
+def set_cell(column: str, row: int, value: object) -> Callable[[pd.DataFrame], None]:
+    def edit(table: pd.DataFrame) -> None:
+        table[column] = table[column].astype(object)
+        table.loc[row, column] = value
+
+    return edit
+
+
+def swap_times(table: pd.DataFrame) -> None:
+    table.loc[[3, 4], "time_s"] = table.loc[[4, 3], "time_s"].to_numpy()
+
+
+REGULAR = "--deck regular --controller pd --duration 0.5 --no-progress"
+BINARY = bytes(range(256)) * 4
+TRIALS_HEADER = "trial_id,motion,stance_deg,mii_times_s,duration_s\n"
+
+# --- the corpus ------------------------------------------------------------------------------
+
+BAD_FLAG_CASES = [
+    case(
+        "simulate-duration-is-not-a-number",
+        f"simulate {REGULAR} --duration abc --out o",
+        "--duration",
+    ),
+    case("simulate-unknown-deck", "simulate --deck nope --out o", "--deck"),
+    case("simulate-without-out", f"simulate {REGULAR}", "--out"),
+    case(
+        "simulate-unknown-controller", "simulate --deck regular --controller nope --out o", "nope"
+    ),
+    case("simulate-motion-and-deck", "simulate ship.csv --deck regular --out o", "--deck"),
+    case(
+        "compare-unknown-controller",
+        "compare --deck regular --controllers vmc,nope --out o",
+        "nope",
+    ),
+    case("sweep-unknown-model", "sweep --models ip,nope --out o", "--models"),
+    case("sweep-axis-is-not-numbers", "sweep --hs x --out o", "--hs"),
+    case("render-without-an-output", "render trial", "--html"),
+    case("plot-unknown-flag", "plot trial --colour red", "--colour"),
+    case("score-negative-window", "score pred.csv --window-s -1", "window"),
+    case("tune-unknown-gain", "tune trials.csv --gain nope", "--gain"),
+    case("validate-negative-window", "validate --window-s -1", "window"),
+    case("demo-no-workers", "demo --workers 0 --out o", "--workers"),
+    case("unknown-command", "simulat --out o", "simulat"),
+]
+
+BAD_NUMBER_CASES = [
+    case(
+        "simulate-negative-duration", "simulate --deck regular --duration -1 --out o", "--duration"
+    ),
+    case("simulate-nan-duration", "simulate --deck regular --duration nan --out o", "--duration"),
+    case(
+        "simulate-infinite-duration",
+        "simulate --deck regular --duration inf --out o",
+        "--duration",
+    ),
+    case("simulate-nan-stance", f"simulate {REGULAR} --stance-deg nan --out o", "--stance-deg"),
+    case(
+        "simulate-two-coordinate-deck-point",
+        f"simulate {REGULAR} --deck-point-m 1,2 --out o",
+        "--deck-point-m",
+    ),
+    case(
+        "compare-stance-is-not-a-number",
+        "compare --deck regular --stance-deg x --out o",
+        "--stance-deg",
+    ),
+    case("compare-zero-duration", "compare --deck regular --duration 0 --out o", "--duration"),
+    case("sweep-zero-criterion", "sweep --criterion 0 --out o", "--criterion"),
+    case("validate-nan-window", "validate --window-s nan", "window"),
+    case("score-window-is-not-a-number", "score pred.csv --window-s x", "--window-s"),
+    case(
+        "tune-deck-point-is-not-numbers", "tune trials.csv --deck-point-m a,b,c", "--deck-point-m"
+    ),
+]
+
+MISSING_FILE_CASES = [
+    case("simulate-missing-motion", "simulate missing.csv --out o", "missing.csv"),
+    case("compare-missing-motion", "compare missing.csv --duration 0.5 --out o", "missing.csv"),
+    case("demo-missing-motion", "demo missing.csv --duration 0.5 --out o", "missing.csv"),
+    case("render-missing-trial", "render missing --html o.html", "missing"),
+    case("plot-missing-trial", "plot missing", "missing"),
+    case("score-missing-predictions", "score missing.csv", "missing.csv"),
+    case("score-missing-observations", "score pred.csv missing.csv", "missing.csv"),
+    case("tune-missing-trials", "tune missing.csv", "missing.csv"),
+    case(
+        "tune-missing-motion-named-in-trials",
+        "tune bad.csv",
+        "nothere.csv",
+        setup=write("bad.csv", TRIALS_HEADER + "t1,nothere.csv,90,1.0,\n"),
+    ),
+    case(
+        "render-trial-without-events",
+        "render trial --html o.html",
+        "events.csv",
+        setup=remove("trial/events.csv"),
+    ),
+    case(
+        "plot-trial-without-metadata",
+        "plot trial",
+        "metadata.json",
+        setup=remove("trial/metadata.json"),
+    ),
+]
+
+UNREADABLE_FILE_CASES = [
+    # Bytes that are not text: as root (the CI) a chmod 000 file is still readable.
+    case(
+        "simulate-binary-motion",
+        "simulate bin.csv --out o",
+        "bin.csv",
+        setup=write("bin.csv", BINARY),
+    ),
+    case("score-binary-predictions", "score bin.csv", "bin.csv", setup=write("bin.csv", BINARY)),
+    case("tune-binary-trials", "tune bin.csv", "bin.csv", setup=write("bin.csv", BINARY)),
+    case(
+        "render-trial-with-garbled-metadata",
+        "render trial --html o.html",
+        "metadata.json",
+        setup=write("trial/metadata.json", "{not json"),
+    ),
+]
+
+EMPTY_FILE_CASES = [
+    case(
+        "simulate-empty-motion",
+        "simulate empty.csv --out o",
+        "empty.csv",
+        setup=write("empty.csv", ""),
+    ),
+    case(
+        "compare-empty-motion",
+        "compare empty.csv --out o",
+        "empty.csv",
+        setup=write("empty.csv", ""),
+    ),
+    case("score-empty-predictions", "score empty.csv", "empty.csv", setup=write("empty.csv", "")),
+    case("tune-empty-trials", "tune empty.csv", "empty.csv", setup=write("empty.csv", "")),
+]
+
+WRONG_COLUMN_CASES = [
+    case(
+        "simulate-motion-without-its-columns",
+        "simulate cols.csv --out o",
+        "cols.csv",
+        setup=write("cols.csv", "a,b\n1,2\n"),
+    ),
+    case(
+        "score-table-without-time",
+        "score cols.csv",
+        "cols.csv",
+        setup=write("cols.csv", "a,b\n1,2\n"),
+    ),
+    case(
+        "tune-trials-without-trial-id",
+        "tune cols.csv",
+        "trial_id",
+        setup=write("cols.csv", "motion,stance_deg\nregular,90\n"),
+    ),
+    case(
+        "render-events-without-kind",
+        "render trial --html o.html",
+        "kind",
+        setup=write("trial/events.csv", "time_s,model,edge\n"),
+    ),
+    case(
+        "plot-timeseries-without-com",
+        "plot trial",
+        "com_x_m",
+        setup=edited_trial(lambda t: t.pop("com_x_m")),
+    ),
+]
+
+NAN_AND_INF_CASES = [
+    case(
+        "simulate-nan-in-motion",
+        "simulate nan.csv --out o",
+        "nan.csv",
+        "roll_deg",
+        setup=edited_motion("nan.csv", set_cell("roll_deg", 5, "nan")),
+    ),
+    case(
+        "simulate-inf-in-motion",
+        "simulate inf.csv --out o",
+        "inf.csv",
+        "heave_m",
+        setup=edited_motion("inf.csv", set_cell("heave_m", 7, "inf")),
+    ),
+    case(
+        "score-nan-time",
+        "score nan.csv",
+        "nan.csv",
+        "time_s",
+        setup=write("nan.csv", "run_id,time_s\nQ3-19:08,nan\n"),
+    ),
+    case(
+        "tune-nan-stance",
+        "tune nan.csv",
+        "stance_deg",
+        setup=write("nan.csv", TRIALS_HEADER + "t1,regular,nan,1.0,0.5\n"),
+    ),
+    case(
+        "render-nan-in-trial",
+        "render trial --html o.html",
+        "com_x_m",
+        setup=edited_trial(set_cell("com_x_m", 3, np.nan)),
+    ),
+    case(
+        "plot-inf-in-trial",
+        "plot trial",
+        "icp_x_m",
+        setup=edited_trial(set_cell("icp_x_m", 3, np.inf)),
+    ),
+]
+
+BACKWARDS_TIME_CASES = [
+    case(
+        "simulate-motion-time-goes-back",
+        "simulate back.csv --out o",
+        "back.csv",
+        "time_s",
+        setup=edited_motion("back.csv", swap_times),
+    ),
+    case(
+        "compare-motion-time-goes-back",
+        "compare back.csv --out o",
+        "back.csv",
+        "time_s",
+        setup=edited_motion("back.csv", swap_times),
+    ),
+    case(
+        "render-trial-time-goes-back",
+        "render trial --html o.html",
+        "time_s",
+        setup=edited_trial(swap_times),
+    ),
+    case("plot-trial-time-goes-back", "plot trial", "time_s", setup=edited_trial(swap_times)),
+]
+
+DIRECTORY_AS_FILE_CASES = [
+    case("simulate-motion-is-a-folder", "simulate adir --out o", "adir", setup=folder("adir")),
+    case("score-predictions-is-a-folder", "score adir.csv", "adir.csv", setup=folder("adir.csv")),
+    case("tune-trials-is-a-folder", "tune adir.csv", "adir.csv", setup=folder("adir.csv")),
+    case("render-trial-is-a-file", "render ship.csv --html o.html", "ship.csv"),
+    case("plot-trial-is-a-file", "plot ship.csv", "ship.csv"),
+]
+
+# Defect 7: an output would overwrite or remove an input.
+OUTPUT_COLLIDES_WITH_INPUT_CASES = [
+    case(
+        "simulate-motion-named-as-the-time-series-in-out",
+        "simulate d/timeseries.csv --out d",
+        "--out",
+        "MOTION.csv",
+        setup=copy("ship.csv", "d/timeseries.csv"),
+    ),
+    case(
+        "simulate-motion-named-as-the-events-in-out",
+        "simulate d/events.csv --out d --format csv",
+        "--out",
+        "MOTION.csv",
+        setup=copy("ship.csv", "d/events.csv"),
+    ),
+    case("simulate-out-is-the-motion", "simulate ship.csv --out ship.csv", "--out", "MOTION.csv"),
+    case(
+        "simulate-motion-in-a-previous-trial",
+        "simulate trial/ship.csv --out trial",
+        "--out",
+        "MOTION.csv",
+        setup=copy("ship.csv", "trial/ship.csv"),
+    ),
+    case(
+        "compare-motion-inside-out",
+        "compare d/ship.csv --duration 0.5 --out d",
+        "--out",
+        "MOTION.csv",
+        setup=copy("ship.csv", "d/ship.csv"),
+    ),
+    case(
+        "demo-motion-inside-out",
+        "demo d/ship.csv --duration 0.5 --out d",
+        "--out",
+        "MOTION.csv",
+        setup=copy("ship.csv", "d/ship.csv"),
+    ),
+    case(
+        "render-html-over-the-events",
+        "render trial --html trial/events.csv",
+        "--html",
+        "TRIAL_DIR",
+    ),
+    case(
+        "render-html-over-the-time-series",
+        "render trial --html trial/timeseries.parquet",
+        "--html",
+        "TRIAL_DIR",
+    ),
+    case(
+        "score-output-over-the-predictions",
+        "score pred.csv --output pred.csv",
+        "--output",
+        "PREDICTED",
+    ),
+    case(
+        "score-output-over-the-observations",
+        "score pred.csv obs.csv --output obs.csv",
+        "--output",
+        "OBSERVED",
+    ),
+    case("tune-out-over-the-trials", "tune trials.csv --out trials.csv", "--out", "TRIALS.csv"),
+    case("tune-out-over-a-motion-it-names", "tune trials.csv --out ship.csv", "--out", "ship.csv"),
+]
+
+# Defect 8: an output folder holds files rmp-pin did not write.
+OUTPUT_FOLDER_OF_THE_USERS_CASES = [
+    case(
+        "simulate-into-a-folder-of-the-users",
+        f"simulate {REGULAR} --out mine",
+        "--out",
+        "mine",
+        setup=write("mine/notes.txt", "mine"),
+    ),
+    case(
+        "compare-into-a-folder-of-the-users",
+        "compare --deck regular --duration 0.5 --out mine",
+        "--out",
+        "mine",
+        setup=write("mine/notes.txt", "mine"),
+    ),
+    case(
+        "sweep-into-a-folder-of-the-users",
+        "sweep --duration 1 --out mine",
+        "--out",
+        "mine",
+        setup=write("mine/notes.txt", "mine"),
+    ),
+    case(
+        "demo-into-a-folder-of-the-users",
+        "demo --duration 0.5 --out mine",
+        "--out",
+        "mine",
+        setup=write("mine/notes.txt", "mine"),
+    ),
+    case(
+        "validate-into-a-folder-of-the-users",
+        "validate --report mine",
+        "--report",
+        "mine",
+        setup=write("mine/figures/notes.txt", "mine"),
+    ),
+    case("validate-into-a-trial", "validate --report trial", "--report", "trial"),
+    case(
+        "plot-over-the-users-png",
+        "plot trial --output-dir mine",
+        "--output-dir",
+        "top_view.png",
+        setup=write("mine/top_view.png", "mine"),
+    ),
+]
+
+# Defect 12: an output path that cannot be written, refused before any work.
+BAD_OUTPUT_PATH_CASES = [
+    case("simulate-empty-out", ["simulate", *REGULAR.split(), "--out", ""], "--out"),
+    case("compare-empty-out", ["compare", "--deck", "regular", "--out", ""], "--out"),
+    case("sweep-empty-out", ["sweep", "--out", ""], "--out"),
+    case("demo-empty-out", ["demo", "--out", ""], "--out"),
+    case("validate-empty-report", ["validate", "--report", ""], "--report"),
+    case("score-empty-output", ["score", "pred.csv", "--output", ""], "--output"),
+    case("tune-empty-out", ["tune", "trials.csv", "--out", ""], "--out"),
+    case("render-empty-html", ["render", "trial", "--html", ""], "--html"),
+    case("plot-empty-output-dir", ["plot", "trial", "--output-dir", ""], "--output-dir"),
+    case("push-recovery-empty-csv", ["push-recovery", "--csv", ""], "--csv"),
+    case("simulate-out-is-a-file", f"simulate {REGULAR} --out ship.csv", "--out", "is a file"),
+    case(
+        "simulate-out-under-a-file", f"simulate {REGULAR} --out ship.csv/sub", "--out", "ship.csv"
+    ),
+    case(
+        "simulate-out-in-proc", f"simulate {REGULAR} --out /proc/rmp-pin-corpus", "--out", "/proc"
+    ),
+    case("sweep-out-in-proc", "sweep --duration 1 --out /proc/rmp-pin-corpus", "--out", "/proc"),
+    case("validate-report-in-proc", "validate --report /proc/rmp-pin-corpus", "--report", "/proc"),
+    case(
+        "score-output-is-a-folder",
+        "score pred.csv --output adir",
+        "--output",
+        "folder",
+        setup=folder("adir"),
+    ),
+    case(
+        "tune-out-is-a-folder",
+        "tune trials.csv --out adir",
+        "--out",
+        "folder",
+        setup=folder("adir"),
+    ),
+    case(
+        "render-html-is-a-pipe",
+        "render trial --html pipe",
+        "--html",
+        "regular file",
+        setup=fifo("pipe"),
+    ),
+    case(
+        "plot-output-dir-is-a-file", "plot trial --output-dir ship.csv", "--output-dir", "ship.csv"
+    ),
+]
+
+# Fixed by other changes: fill these when they merge (no skip, no xfail).
+# Defect: trial-folder validation on reading; for instance an empty trial/events.csv
+# (``render trial --html o.html``) ends today in pandas' EmptyDataError and a traceback.
+TRIAL_FOLDER_READING_CASES: list[Case] = []
+EXCEPTION_PICKLING_CASES: list[Case] = []  # defect: errors raised in worker processes pickle
+NUMBER_SYNTAX_CASES: list[Case] = []  # defect: number syntax such as `1_0`
+PLAUSIBLE_RANGE_CASES: list[Case] = []  # defect: implausible values such as --speed-mps 1e6
+HUGE_DURATION_CASES: list[Case] = []  # defect: durations too long to simulate or store
+
+CASES = [
+    *BAD_FLAG_CASES,
+    *BAD_NUMBER_CASES,
+    *MISSING_FILE_CASES,
+    *UNREADABLE_FILE_CASES,
+    *EMPTY_FILE_CASES,
+    *WRONG_COLUMN_CASES,
+    *NAN_AND_INF_CASES,
+    *BACKWARDS_TIME_CASES,
+    *DIRECTORY_AS_FILE_CASES,
+    *OUTPUT_COLLIDES_WITH_INPUT_CASES,
+    *OUTPUT_FOLDER_OF_THE_USERS_CASES,
+    *BAD_OUTPUT_PATH_CASES,
+    *TRIAL_FOLDER_READING_CASES,
+    *EXCEPTION_PICKLING_CASES,
+    *NUMBER_SYNTAX_CASES,
+    *PLAUSIBLE_RANGE_CASES,
+    *HUGE_DURATION_CASES,
+]
+
+
+@pytest.fixture(scope="module")
+def template(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A working folder: ship.csv, trial/, pred.csv, obs.csv, trials.csv."""
+    root = tmp_path_factory.mktemp("corpus")
+    time_s = np.arange(0.0, 3.0, 0.05)
+    position = np.zeros((time_s.size, 6))
+    position[:, 3] = np.deg2rad(3.0) * np.sin(2.0 * np.pi * time_s / 8.0)
+    write_ship_motion_csv(root / "ship.csv", time_s, position)
+    assert main(["simulate", *REGULAR.split(), "--out", str(root / "trial")]) == 0
+    run = "Q3-19:08"  # a sea-trial run: scoring against Appendix C by default
+    (root / "pred.csv").write_text(f"run_id,time_s\n{run},10.0\n{run},40.0\n", encoding="utf-8")
+    (root / "obs.csv").write_text(f"run_id,time_s\n{run},11.0\n", encoding="utf-8")
+    (root / "trials.csv").write_text(
+        TRIALS_HEADER + "t1,ship.csv,90,1.0,0.5\nt2,regular,0,,0.5\n", encoding="utf-8"
+    )
+    return root
+
+
+def snapshot(root: Path) -> dict[str, str]:
+    """Every path under ``root`` → its kind, and a file's SHA-256."""
+    found = {}
+    for path in sorted(root.rglob("*")):
+        relative = path.relative_to(root).as_posix()
+        if path.is_symlink() or not (path.is_file() or path.is_dir()):
+            found[relative] = "special"
+        elif path.is_dir():
+            found[relative] = "folder"
+        else:
+            found[relative] = hashlib.sha256(path.read_bytes()).hexdigest()
+    return found
+
+
+def run_cli(argv: tuple[str, ...]) -> int:
+    """``rmp-pin argv``'s exit status, argparse's usage errors included."""
+    try:
+        return main(list(argv))
+    except SystemExit as exit_:
+        return int(exit_.code or 0)
+
+
+def test_the_corpus_names_each_case_once() -> None:
+    ids = [c.id for c in CASES]
+    assert len(ids) == len(set(ids))
+
+
+@pytest.mark.parametrize("bad", CASES, ids=[c.id for c in CASES])
+def test_a_bad_input_exits_2_naming_the_fault_and_touches_nothing(
+    bad: Case, template: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys
+) -> None:
+    work = tmp_path / "work"
+    shutil.copytree(template, work)
+    if bad.setup is not None:
+        bad.setup(work)
+    monkeypatch.chdir(work)
+    before = snapshot(work)
+    capsys.readouterr()
+    status = run_cli(bad.argv)
+    stderr = capsys.readouterr().err
+    assert status == 2, stderr
+    assert "Traceback" not in stderr
+    for name in bad.names:
+        assert name in stderr, stderr
+    assert snapshot(work) == before
+    assert not Path("/proc/rmp-pin-corpus").exists()
