@@ -238,7 +238,7 @@ def _newest_file(tmp: Path) -> Path | None:
     if tmp.is_file():
         return tmp
     files = [p for p in tmp.rglob("*") if p.is_file()] if tmp.is_dir() else []
-    return max(files, key=lambda p: p.stat().st_mtime_ns) if files else None
+    return max(files, key=lambda p: (p.stat().st_mtime_ns, p.stat().st_ino)) if files else None
 
 
 def _failed_write(error: OSError, tmp: Path, target: Path) -> OutputPathError:
