@@ -56,7 +56,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=5.0,
         help="event-matching window [s] (default 5, Thesis §5.5)",
     )
-    parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    parser.add_argument(
+        "--out", required=True, metavar="DIR", help="output folder: new, empty or a previous one"
+    )
     parser.add_argument(
         "--format",
         choices=("parquet", "csv"),

@@ -39,7 +39,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="simulated time per trial [s] (default 300)",
     )
     parser.add_argument(
-        "--out", default="out/demo", metavar="DIR", help="output folder (default out/demo)"
+        "--out",
+        default="out/demo",
+        metavar="DIR",
+        help="output folder: new, empty or a previous demo (default out/demo)",
     )
     parser.add_argument(
         "--workers", type=int, default=None, help="worker processes (default: one per core)"

@@ -35,7 +35,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="S",
         help="simulated time [s] (default: the whole record; 300 s for --deck)",
     )
-    parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    parser.add_argument(
+        "--out", required=True, metavar="DIR", help="output folder: new, empty or a previous trial"
+    )
     parser.add_argument(
         "--format",
         choices=("parquet", "csv"),

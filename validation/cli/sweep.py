@@ -89,7 +89,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--out",
         required=True,
         metavar="DIR",
-        help="result folder (tasks/, sweep.parquet, operability.png)",
+        help="result folder (tasks/, sweep.parquet, operability.png): new, empty or a "
+        "previous sweep",
     )
     where = parser.add_mutually_exclusive_group()
     where.add_argument(

@@ -45,7 +45,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--report",
         metavar="DIR",
-        help="also write a self-contained HTML report (report.html and figures/) to DIR",
+        help="also write a self-contained HTML report (report.html and figures/) to DIR: "
+        "new, empty or a previous report",
     )
 
 
