@@ -11,7 +11,6 @@ with several ``--stance-deg``, one sub-folder per stance and a ``stance_deg`` co
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 import pandas as pd
 
@@ -20,7 +19,7 @@ from rmp_pin.atomic import atomic_path, check_writable
 from rmp_pin.limits import STANCE, check_trial_size
 from validation.cli.deck_options import add_deck_arguments, deck_motion_from_args
 from validation.cli.flag_types import number, numbers_in_range
-from validation.studies.compare import compare_controllers
+from validation.studies.compare import COMPARISON_OWNER, compare_controllers
 
 NAME = "compare"
 HELP = "compare balance controllers (e.g. vmc,qp) on the same deck: MIIs, COP, torques, µs/step"
@@ -57,7 +56,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=5.0,
         help="event-matching window [s] (default 5, Thesis §5.5)",
     )
-    parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    parser.add_argument(
+        "--out", required=True, metavar="DIR", help="output folder: new, empty or a previous one"
+    )
     parser.add_argument(
         "--format",
         choices=("parquet", "csv"),
@@ -73,11 +74,17 @@ def stances_deg(tokens: list[str]) -> list[float]:
 
 def run(args: argparse.Namespace) -> int:
     """Compare, print the table, write the files."""
+    out = check_writable(
+        args.out,
+        folder=True,
+        flag="--out",
+        owner=COMPARISON_OWNER,
+        inputs=[("MOTION.csv", args.motion)],
+    )
     names = [name.strip() for name in args.controllers.split(",") if name.strip()]
     args.stance_deg = stances_deg(args.stance_deg)  # every flag checked before any work
     for name in names:
         make_setup(args.model, name)
-    check_writable(args.out, folder=True)
     if args.duration is not None:
         check_trial_size(
             args.duration,
@@ -96,11 +103,10 @@ def run(args: argparse.Namespace) -> int:
         print(result.table())
         print()
         results.append((stance, result))
-    out = Path(args.out)
     if len(results) == 1:
         results[0][1].save(out, format=args.format)
     else:
-        with atomic_path(out) as tmp:
+        with atomic_path(out, owner=COMPARISON_OWNER) as tmp:
             tmp.mkdir(parents=True)
             for stance, result in results:
                 result.save(tmp / f"stance_{stance:g}", format=args.format)

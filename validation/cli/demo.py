@@ -7,9 +7,10 @@ import time
 
 from tqdm import tqdm
 
-from rmp_pin.atomic import check_writable
+from rmp_pin.atomic import check_writable, claim_output_folder
 from rmp_pin.exceptions import ParameterError
 from rmp_pin.limits import check_trial_size
+from rmp_pin.trial import TRIAL_OWNER
 from validation.cli.deck_options import (
     add_deck_arguments,
     deck_point_from_args,
@@ -18,6 +19,7 @@ from validation.cli.deck_options import (
 from validation.cli.flag_types import integer, number
 from validation.studies.demo import (
     DEMO_MODELS,
+    DEMO_OWNER,
     DEMO_STANCES_DEG,
     SCENE_FILE,
     demo_tasks,
@@ -41,7 +43,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="simulated time per trial [s] (default 300)",
     )
     parser.add_argument(
-        "--out", default="out/demo", metavar="DIR", help="output folder (default out/demo)"
+        "--out",
+        default="out/demo",
+        metavar="DIR",
+        help="output folder: new, empty or a previous demo (default out/demo)",
     )
     parser.add_argument(
         "--workers", type=integer, default=None, help="worker processes (default: one per core)"
@@ -56,11 +61,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the six trials (each written, with its scene and plots, by its worker)."""
+    out = check_writable(
+        args.out, folder=True, flag="--out", owner=DEMO_OWNER, inputs=[("MOTION.csv", args.motion)]
+    )
     if args.motion:
         args.deck = None
     if args.workers is not None and args.workers < 1:
         raise ParameterError("--workers", args.workers, "a whole number >= 1")
-    out = check_writable(args.out, folder=True)
     check_trial_size(
         args.duration, "--duration", out, trials=len(DEMO_MODELS) * len(DEMO_STANCES_DEG)
     )
@@ -72,6 +79,9 @@ def run(args: argparse.Namespace) -> int:
         out=out,
         render_fps=None if args.no_render else args.fps,
     )
+    for task in tasks:  # each trial folder is new or a previous trial
+        check_writable(out / task.name, folder=True, flag="--out", owner=TRIAL_OWNER)
+    claim_output_folder(out, DEMO_OWNER)
     start = time.perf_counter()
     with tqdm(total=len(tasks), unit="trial", desc="demo", leave=False) as bar:
         trials = run_demo(tasks, workers=args.workers, on_done=lambda _: bar.update(1))

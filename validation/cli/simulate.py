@@ -10,6 +10,7 @@ from tqdm import tqdm
 from controllers.registry import make_setup
 from rmp_pin.atomic import check_writable
 from rmp_pin.limits import check_trial_size
+from rmp_pin.trial import TRIAL_OWNER
 from validation.cli.deck_options import add_deck_arguments, deck_motion_from_args
 from validation.cli.flag_types import number
 from validation.studies.trials import default_duration_s, run_trial
@@ -34,7 +35,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="S",
         help="simulated time [s] (default: the whole record; 300 s for --deck)",
     )
-    parser.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    parser.add_argument(
+        "--out", required=True, metavar="DIR", help="output folder: new, empty or a previous trial"
+    )
     parser.add_argument(
         "--format",
         choices=("parquet", "csv"),
@@ -68,8 +71,14 @@ def format_summary(summary: dict[str, object], out: Path) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Simulate, save, summarise."""
+    out = check_writable(
+        args.out,
+        folder=True,
+        flag="--out",
+        owner=TRIAL_OWNER,
+        inputs=[("MOTION.csv", args.motion)],
+    )
     make_setup(args.model, args.controller)  # unknown names fail before any work
-    out = check_writable(args.out, folder=True)
     if args.duration is not None:  # before a sea of that length is synthesised
         check_trial_size(args.duration, "--duration", out, format=args.format)
     deck = deck_motion_from_args(args, duration_s=args.duration)

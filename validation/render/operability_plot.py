@@ -46,6 +46,7 @@ def plot_operability(
     *,
     criterion_mii_per_minute: float = DEFAULT_CRITERION_MII_PER_MINUTE,
     title: str | None = None,
+    owner: str | None = None,
 ) -> Path:
     """Draw the operability polar plot of a sweep table and save it as PNG.
 
@@ -55,6 +56,8 @@ def plot_operability(
         path: The PNG file to write (written atomically).
         criterion_mii_per_minute: The criterion circle [MII/min], > 0.
         title: The figure's title; default names the duration.
+        owner: The output that writes it (:func:`rmp_pin.atomic.atomic_path`); ``None``
+            when the user named ``path``.
 
     Returns:
         The path written.
@@ -64,7 +67,7 @@ def plot_operability(
     fig = operability_figure(table, criterion_mii_per_minute=criterion_mii_per_minute, title=title)
     target = Path(path)
     try:
-        with atomic_path(target) as tmp:
+        with atomic_path(target, owner=owner) as tmp:
             fig.savefig(tmp, format="png", dpi=SAVE_DPI)
     finally:
         plt.close(fig)
