@@ -47,8 +47,6 @@ from rmp_pin.exceptions import ParameterError
 #: or ``"refine"``), ``score`` (float).
 EVALUATION_COLUMNS = ("evaluation", "gain", "log_step", "phase", "score")
 
-PHASES = ("start", "double_halve", "refine")
-
 
 @dataclass(frozen=True)
 class SearchResult:
