@@ -15,6 +15,7 @@ from validation.cli.deck_options import (
     ship_motion_from_args,
 )
 from validation.studies.demo import SCENE_FILE, demo_tasks, mii_count_table, run_demo
+from validation.studies.workers import sigterm_as_interrupt
 
 NAME = "demo"
 HELP = "5-minute IP and RMP trials at 0°, 45° and 90° on the built-in sea; MII counts"
@@ -61,7 +62,10 @@ def run(args: argparse.Namespace) -> int:
         render_fps=None if args.no_render else args.fps,
     )
     start = time.perf_counter()
-    with tqdm(total=len(tasks), unit="trial", desc="demo", leave=False) as bar:
+    with (
+        sigterm_as_interrupt(),
+        tqdm(total=len(tasks), unit="trial", desc="demo", leave=False) as bar,
+    ):
         trials = run_demo(tasks, workers=args.workers, on_done=lambda _: bar.update(1))
     wall = time.perf_counter() - start
     table = mii_count_table(trials, tasks)

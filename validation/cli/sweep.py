@@ -3,7 +3,9 @@
 Every combination of the axes is simulated in the built-in default sea
 (:mod:`validation.studies.sweep`), on local worker processes or a Dask cluster; the results go
 to ``DIR/sweep.parquet`` and the operability polar plot to ``DIR/operability.png``.
-Rerunning on the same ``DIR`` skips what is done.
+Rerunning on the same ``DIR`` skips what is done. A sweep of more than ``--max-tasks``
+tasks (default :data:`validation.studies.sweep.MAX_TASKS`) is refused before anything
+runs. Ctrl-C or SIGTERM stops it cleanly: the finished tasks are stored, no worker stays.
 """
 
 from __future__ import annotations
@@ -17,11 +19,15 @@ from rmp_pin.exceptions import ParameterError
 from validation.render.operability_plot import DEFAULT_CRITERION_MII_PER_MINUTE, plot_operability
 from validation.studies.sweep import (
     DEFAULT_PEAK_PERIOD_S,
+    MAX_TASKS,
     SWEEP_MODELS,
+    axis_size,
+    check_task_count,
     parse_axis,
     run_sweep,
     sweep_tasks,
 )
+from validation.studies.workers import sigterm_as_interrupt
 
 NAME = "sweep"
 HELP = "Simulate every heading x sea state x stance x model; MII per minute table and polar plot."
@@ -110,6 +116,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="RATE",
         help="operability criterion in MII per minute (default: %(default)s)",
     )
+    parser.add_argument(
+        "--max-tasks",
+        type=int,
+        default=MAX_TASKS,
+        metavar="N",
+        help="refuse a sweep of more tasks than this (default: %(default)s)",
+    )
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
@@ -124,6 +137,11 @@ def run(args: argparse.Namespace) -> int:
             raise ParameterError(
                 "--models", args.models, f"names from {list(SWEEP_MODELS)}", "rmp-pin sweep"
             )
+    if args.max_tasks < 1:
+        raise ParameterError("--max-tasks", args.max_tasks, "a whole number >= 1")
+    axes = {"--headings": args.headings, "--hs": args.hs, "--stance-deg": args.stance_deg}
+    sizes = {flag: axis_size(spec, flag) for flag, spec in axes.items()}
+    check_task_count({**sizes, "--models": len(models)}, args.max_tasks)
     tasks = sweep_tasks(
         headings_deg=parse_axis(args.headings, "--headings"),
         hs_m=parse_axis(args.hs, "--hs"),
@@ -139,9 +157,14 @@ def run(args: argparse.Namespace) -> int:
     for model in sorted({m for m in models if m != "graham"}):
         make_setup(model, args.controller)  # a bad controller fails here, not in each task
     workers = args.workers if args.workers is not None else (os.cpu_count() or 1)
-    outcome = run_sweep(
-        tasks, args.out, workers=workers, scheduler=args.scheduler, progress=not args.no_progress
-    )
+    with sigterm_as_interrupt():
+        outcome = run_sweep(
+            tasks,
+            args.out,
+            workers=workers,
+            scheduler=args.scheduler,
+            progress=not args.no_progress,
+        )
     plot = plot_operability(
         outcome.table,
         os.path.join(args.out, "operability.png"),

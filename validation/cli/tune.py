@@ -16,6 +16,10 @@ column            required  meaning
 ``group``         no        unit of the train/test split (e.g. the participant)
 ================  ========  =========================================================
 
+An error in a row — a bad cell, a motion record that cannot be read, a trial id used
+twice, ``regular`` without a duration — names TRIALS.csv, the row (counted from 0 after
+the header) and the column.
+
 With ``--test-fraction F`` a share F of the groups is held out (``--seed``), the gain is
 tuned on the rest and both sides are scored with the tuned gain; without it every trial
 is used for tuning. ``--out`` writes every evaluated gain (``validation.thesis.tuning``'s
@@ -25,17 +29,20 @@ is used for tuning. ``--out`` writes every evaluated gain (``validation.thesis.t
 from __future__ import annotations
 
 import argparse
+import contextlib
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from rmp_pin.atomic import atomic_path
-from rmp_pin.exceptions import InputDataError
+from rmp_pin.exceptions import InputDataError, ParameterError, RmpPinError
 from rmp_pin.motion.deck_motion import DeckMotion
 from rmp_pin.motion.recorded_ship_motion import RecordedShipMotion
 from rmp_pin.motion.ship_motion import RegularWaveShipMotion, ShipMotion
 from validation.cli.deck_options import parse_triple
+from validation.studies.workers import sigterm_as_interrupt
 from validation.thesis.scoring import DEFAULT_WINDOW_S
 from validation.thesis.tables import float_column, read_table, require_columns, text_column
 from validation.thesis.tuning import (
@@ -51,6 +58,15 @@ NAME = "tune"
 HELP = "tune a controller gain (default eq. (4.1)'s COP gain) on trials, score held-out ones"
 
 REQUIRED_COLUMNS = ("trial_id", "motion", "stance_deg", "mii_times_s")
+
+#: The TRIALS.csv column of each :class:`~validation.thesis.tuning.TuningTrial` field.
+FIELD_COLUMNS = {
+    "trial_id": "trial_id",
+    "deck_motion": "motion",
+    "observed_mii_times_s": "mii_times_s",
+    "duration_s": "duration_s",
+    "group": "group",
+}
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -120,13 +136,46 @@ def _times(cell: str, source: str, row: int) -> tuple[float, ...]:
     return times
 
 
+@contextlib.contextmanager
+def _at_row(source: str, row: int, column: str) -> Iterator[None]:
+    """Raise an error of the block as an :class:`InputDataError` of TRIALS.csv's cell."""
+    try:
+        yield
+    except ParameterError as error:
+        raise InputDataError(
+            source, str(error), row=row, column=FIELD_COLUMNS.get(error.field, column)
+        ) from error
+    except RmpPinError as error:
+        raise InputDataError(source, str(error), row=row, column=column) from error
+    except OSError as error:
+        where = f"{error.filename}: " if error.filename else ""
+        reason = f"cannot read {where}{error.strerror or error}"
+        raise InputDataError(source, reason, row=row, column=column) from error
+
+
+def _duration(cell: str, source: str, row: int) -> float | None:
+    """The ``duration_s`` cell (empty: ``None``); its range is the trial's to check."""
+    if not cell:
+        return None
+    try:
+        return float(cell)
+    except ValueError:
+        raise InputDataError(
+            source, f"{cell!r} is not a number", row=row, column="duration_s"
+        ) from None
+
+
 def read_trials(
     path: str | Path,
     model: str = "rmp",
     convention: str = "z-up",
     deck_point_in_ship_m: tuple[float, float, float] = (0.0, 0.0, 0.0),
 ) -> list[TuningTrial]:
-    """Read TRIALS.csv (module docstring) into trials."""
+    """Read TRIALS.csv (module docstring) into trials.
+
+    Raises:
+        InputDataError: Naming TRIALS.csv, the row and the column at fault.
+    """
     path = Path(path)
     source = str(path)
     table = read_table(path)
@@ -134,34 +183,46 @@ def read_trials(
     ids = text_column(table, "trial_id", source)
     motions = text_column(table, "motion", source)
     stances = float_column(table, "stance_deg", source)
-    groups = text_column(table, "group", source, allow_empty=True) if "group" in table else None
+    blank = [""] * len(table)
+    groups = text_column(table, "group", source, allow_empty=True) if "group" in table else blank
+    durations = (
+        text_column(table, "duration_s", source, allow_empty=True)
+        if "duration_s" in table
+        else blank
+    )
     records: dict[str, RecordedShipMotion] = {}
+    first_row: dict[str, int] = {}
     trials = []
     for row, (trial_id, motion) in enumerate(zip(ids, motions, strict=True)):
-        ship: ShipMotion
-        if motion == "regular":
-            ship = RegularWaveShipMotion()
-        else:
-            if motion not in records:
-                records[motion] = RecordedShipMotion.from_csv(
-                    path.parent / motion, convention=convention
-                )
-            ship = records[motion]
-        duration_cell = str(table["duration_s"].iloc[row]).strip() if "duration_s" in table else ""
-        duration = None
-        if duration_cell:
-            duration = float_column(table.iloc[[row]], "duration_s", source, minimum=0.0)[0]
-        deck = DeckMotion.from_stance_deg(ship, float(stances[row]), deck_point_in_ship_m)
-        trials.append(
-            TuningTrial(
-                trial_id,
-                deck,
-                _times(str(table["mii_times_s"].iloc[row]), source, row),
-                model=model,
-                duration_s=duration,
-                group=groups[row] if groups else "",
+        if trial_id in first_row:
+            raise InputDataError(
+                source,
+                f"{trial_id!r} is the trial id of row {first_row[trial_id]} too: "
+                "expected unique ids",
+                row=row,
+                column="trial_id",
             )
-        )
+        first_row[trial_id] = row
+        ship: ShipMotion
+        with _at_row(source, row, "motion"):
+            if motion == "regular":
+                ship = RegularWaveShipMotion()
+            else:
+                if motion not in records:
+                    records[motion] = RecordedShipMotion.from_csv(
+                        path.parent / motion, convention=convention
+                    )
+                ship = records[motion]
+        with _at_row(source, row, "stance_deg"):
+            deck = DeckMotion.from_stance_deg(ship, float(stances[row]), deck_point_in_ship_m)
+        times = _times(str(table["mii_times_s"].iloc[row]), source, row)
+        duration = _duration(durations[row], source, row)
+        with _at_row(source, row, "trial_id"):
+            trials.append(
+                TuningTrial(
+                    trial_id, deck, times, model=model, duration_s=duration, group=groups[row]
+                )
+            )
     return trials
 
 
@@ -178,15 +239,16 @@ def run(args: argparse.Namespace) -> int:
         train, test = tuple(trials), ()
     else:
         train, test = train_test_split(trials, args.test_fraction, args.seed)
-    result = tune_gain(
-        train,
-        gain_name=args.gain,
-        start=args.start,
-        window_s=args.window_s,
-        min_ratio=args.min_ratio,
-        max_evaluations=args.max_evaluations,
-        workers=args.workers,
-    )
+    with sigterm_as_interrupt():
+        result = tune_gain(
+            train,
+            gain_name=args.gain,
+            start=args.start,
+            window_s=args.window_s,
+            min_ratio=args.min_ratio,
+            max_evaluations=args.max_evaluations,
+            workers=args.workers,
+        )
     print(result.evaluations.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
     if result.converged:
         resolution = f"  resolution x{result.resolution_ratio:.3g}"

@@ -3,14 +3,14 @@
 On the preset research vessel in the trial's sea (:mod:`rmp_pin.presets`), a person in the
 ship's lab stands for five minutes at 0°, 45° and 90° (thesis §5.4's protocol), once as the
 inverted pendulum with the ankle strategy and once as the RMP with the ankle/hip strategy
-(thesis ch. 4). Trials run in worker processes, one per core by default.
+(thesis ch. 4). Trials run on workers, one per core by default
+(:func:`validation.studies.workers.run_in_workers`); each worker writes its trial's files.
 """
 
 from __future__ import annotations
 
 import os
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -21,7 +21,7 @@ from rmp_pin.motion.deck_motion import DeckMotion
 from rmp_pin.motion.ship_motion import ShipMotion
 from rmp_pin.trial import Trial
 from validation.studies.trials import run_trial
-from validation.studies.workers import one_blas_thread
+from validation.studies.workers import run_in_workers
 
 DEMO_STANCES_DEG = (0.0, 45.0, 90.0)
 DEMO_MODELS = ("ip", "rmp")
@@ -106,22 +106,22 @@ def run_demo(
     workers: int | None = None,
     on_done: Callable[[DemoTask], None] | None = None,
 ) -> dict[str, Trial]:
-    """Run the tasks (in ``workers`` processes; default one per core) → trials by name."""
+    """Run the tasks on ``workers`` workers (default one per core) → trials by name.
+
+    ``on_done`` is called with each task as it finishes. The first error of a task (an
+    :class:`~rmp_pin.exceptions.RmpPinError` even from a worker process) is raised once
+    the tasks in flight have finished.
+    """
     workers = workers or min(len(tasks), os.cpu_count() or 1)
     results: dict[str, Trial] = {}
-    if workers <= 1:
-        for task in tasks:
-            results[task.name] = run_demo_task(task)
-            if on_done:
-                on_done(task)
-        return results
-    with ProcessPoolExecutor(max_workers=workers, initializer=one_blas_thread) as pool:
-        futures = {task.name: (task, pool.submit(run_demo_task, task)) for task in tasks}
-        for name, (task, future) in futures.items():
-            results[name] = future.result()
-            if on_done:
-                on_done(task)
-    return results
+
+    def done(index: int, trial: Trial) -> None:
+        results[tasks[index].name] = trial
+        if on_done:
+            on_done(tasks[index])
+
+    run_in_workers(run_demo_task, tasks, workers, done)
+    return {task.name: results[task.name] for task in tasks}
 
 
 def mii_count_table(trials: dict[str, Trial], tasks: Sequence[DemoTask]) -> pd.DataFrame:

@@ -17,10 +17,21 @@ Resuming. Each finished task is written at once, atomically, to
 ``DIR`` skips the tasks whose file exists, so an interrupted sweep loses only the tasks
 in flight; ``DIR/sweep.parquet`` is then rewritten from the task files of this sweep.
 
-Execution. Locally on worker processes (:class:`concurrent.futures.ProcessPoolExecutor`,
-``spawn`` start method; one worker runs in this process), or on a Dask distributed
-cluster when a scheduler address is given (``pip install rmp-pin[dask]``). Workers only
-compute; the calling process writes the files, so a cluster needs no shared file system.
+Execution. Locally on worker processes (:func:`validation.studies.workers.run_in_workers`:
+``spawn`` start method, this process one of the workers, the workers ending with it), or
+on a Dask distributed cluster when a scheduler address is given (``pip install
+rmp-pin[dask]``). Workers only compute; the calling process writes the files, so a
+cluster needs no shared file system. An interrupted sweep (Ctrl-C; ``kill`` under
+``rmp-pin sweep``) stores the tasks finished before it stops.
+
+Size. :func:`axis_size` counts an axis without making its values, so that a sweep of
+more than :data:`MAX_TASKS` tasks is refused before anything runs (``rmp-pin sweep
+--max-tasks`` raises the cap).
+
+Reproducible table. The sweep table holds only what the inputs determine: the same
+inputs give the same ``sweep.parquet``, byte for byte, on any worker count. Each task's
+wall-clock time, which does not, stays in its task file, the tasks' log
+(:data:`TASK_COLUMNS`).
 
 Sweep table columns:
 
@@ -42,37 +53,30 @@ n_mii             int64    events of kind "mii"
 n_fall            int64    events of kind "fall"
 n_reset           int64    events of kind "reset"
 mii_per_minute    float64  ``n_mii / (duration_s / 60)``
-wall_time_s       float64  wall-clock time of the task [s] (the only non-reproducible one)
 ================  =======  =============================================================
+
+A task file (``tasks/<task id>.parquet``) has the task's row and one more column,
+``wall_time_s`` (float64): the wall-clock time of the task [s], different on every run.
 """
 
 from __future__ import annotations
 
-import collections
-import concurrent.futures
 import hashlib
 import itertools
 import json
-import logging
 import math
-import multiprocessing
-import queue as queue_module
-import threading
 import time
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import pandas as pd
-from threadpoolctl import threadpool_limits
 
 from rmp_pin.atomic import atomic_path
 from rmp_pin.exceptions import ParameterError, SimulationError
 from rmp_pin.mii import EVENT_KINDS
 from rmp_pin.motion.deck_motion import DeckMotion
-from validation.studies.workers import one_blas_thread
-
-_LOG = logging.getLogger(__name__)
+from validation.studies.workers import run_in_workers
 
 SWEEP_COLUMNS: dict[str, str] = {
     "task_id": "string",
@@ -89,8 +93,15 @@ SWEEP_COLUMNS: dict[str, str] = {
     "n_fall": "int64",
     "n_reset": "int64",
     "mii_per_minute": "float64",
-    "wall_time_s": "float64",
 }
+
+TASK_COLUMNS: dict[str, str] = {**SWEEP_COLUMNS, "wall_time_s": "float64"}
+"""Columns of a task file: the task's row of the sweep table and its wall time [s]."""
+
+MAX_TASKS = 100_000
+"""Most tasks ``rmp-pin sweep`` runs unless ``--max-tasks`` says more. 100,000 IP tasks of
+300 simulated seconds take about 3 core-days (``bench_sweep.py``: ~130 simulated seconds
+per wall second and core); a larger count is almost always a mistyped step."""
 
 GRAHAM = "graham"
 SWEEP_MODELS = (GRAHAM, "ip", "ip-planar", "rmp")
@@ -231,7 +242,7 @@ def task_events(task: SweepTask) -> pd.DataFrame:
 
 
 def run_task(task: SweepTask) -> dict[str, object]:
-    """Simulate one task; its row of the sweep table (:data:`SWEEP_COLUMNS`)."""
+    """Simulate one task; its row of the sweep table and its wall time (:data:`TASK_COLUMNS`)."""
     start = time.perf_counter()
     events = task_events(task)
     counts = events["kind"].value_counts()
@@ -255,9 +266,8 @@ def run_task(task: SweepTask) -> dict[str, object]:
     }
 
 
-def _frame(rows: Sequence[dict[str, object]]) -> pd.DataFrame:
-    frame = pd.DataFrame(list(rows), columns=list(SWEEP_COLUMNS))
-    return frame.astype(SWEEP_COLUMNS)
+def _frame(rows: Sequence[dict[str, object]], columns: dict[str, str]) -> pd.DataFrame:
+    return pd.DataFrame(list(rows), columns=list(columns)).astype(columns)
 
 
 def task_path(out_dir: str | Path, task: SweepTask) -> Path:
@@ -267,7 +277,7 @@ def task_path(out_dir: str | Path, task: SweepTask) -> Path:
 
 def _store(out_dir: Path, task: SweepTask, row: dict[str, object]) -> None:
     with atomic_path(task_path(out_dir, task)) as tmp:
-        _frame([row]).to_parquet(tmp, index=False)
+        _frame([row], TASK_COLUMNS).to_parquet(tmp, index=False)
 
 
 @dataclass(frozen=True)
@@ -319,22 +329,26 @@ def run_sweep(
         )
     out = Path(out_dir)
     (out / TASKS_FOLDER).mkdir(parents=True, exist_ok=True)
-    pending = [task for task in tasks if not task_path(out, task).exists()]
-    skipped = tuple(task.task_id for task in tasks if task not in pending)
+    done = {task.task_id for task in tasks if task_path(out, task).exists()}
+    pending = [task for task in tasks if task.task_id not in done]
+    skipped = tuple(task.task_id for task in tasks if task.task_id in done)
     failures: list[str] = []
     bar = _progress_bar(len(tasks), len(skipped), progress)
+
+    def record(task: SweepTask, outcome: _Outcome) -> None:
+        row, error = outcome
+        if row is not None:
+            _store(out, task, row)
+        else:
+            failures.append(f"{task.task_id}: {error}")
+        bar.update(1)
+
     try:
-        results = (
-            _dask_results(pending, scheduler)
-            if scheduler is not None
-            else _local_results(pending, workers)
-        )
-        for task, row, error in results:
-            if row is not None:
-                _store(out, task, row)
-            else:
-                failures.append(f"{task.task_id}: {error}")
-            bar.update(1)
+        if scheduler is not None:
+            for task, outcome in _dask_results(pending, scheduler):
+                record(task, outcome)
+        else:
+            run_in_workers(_guarded, pending, workers, lambda i, o: record(pending[i], o))
     finally:
         bar.close()
     table = merge_task_files(out, [t for t in tasks if task_path(out, t).exists()])
@@ -350,8 +364,9 @@ def run_sweep(
 def merge_task_files(out_dir: str | Path, tasks: Sequence[SweepTask]) -> pd.DataFrame:
     """Read the tasks' files, write them as one ``sweep.parquet``, and return it."""
     out = Path(out_dir)
-    rows = [pd.read_parquet(task_path(out, task)) for task in tasks]
-    table = (pd.concat(rows, ignore_index=True) if rows else _frame([])).astype(SWEEP_COLUMNS)
+    rows = [pd.read_parquet(task_path(out, task), columns=list(SWEEP_COLUMNS)) for task in tasks]
+    table = pd.concat(rows, ignore_index=True) if rows else _frame([], SWEEP_COLUMNS)
+    table = table.astype(SWEEP_COLUMNS)
     table = table.sort_values(
         ["model", "hs_m", "heading_deg", "stance_deg"], kind="stable", ignore_index=True
     )
@@ -360,10 +375,10 @@ def merge_task_files(out_dir: str | Path, tasks: Sequence[SweepTask]) -> pd.Data
     return table
 
 
-_Result = tuple[SweepTask, dict[str, object] | None, str | None]
+_Outcome = tuple[dict[str, object] | None, str | None]
 
 
-def _guarded(task: SweepTask) -> tuple[dict[str, object] | None, str | None]:
+def _guarded(task: SweepTask) -> _Outcome:
     """``run_task`` with an rmp-pin error returned as text (it must not end the sweep)."""
     from rmp_pin.exceptions import RmpPinError
 
@@ -373,83 +388,9 @@ def _guarded(task: SweepTask) -> tuple[dict[str, object] | None, str | None]:
         return None, f"{type(error).__name__}: {error}"
 
 
-def _local_results(tasks: Sequence[SweepTask], workers: int) -> Iterator[_Result]:
-    """Results of ``tasks`` on ``workers`` local workers, this process being one of them.
-
-    The pool has ``workers − 1`` processes. Each is fed by a thread of this process that
-    takes the next task from the shared queue and waits for its result; this process's
-    main thread takes tasks from the same queue and runs them itself. So this process
-    computes while the pool's processes start (``spawn``: ~1.5 s of imports each), and
-    no process idles while tasks remain.
-    """
-    if workers == 1 or len(tasks) <= 1:
-        for task in tasks:
-            yield (task, *_guarded(task))
-        return
-    queue = collections.deque(tasks)
-    lock = threading.Lock()
-    # What the drivers report: a result, the error that broke the pool, or None when a
-    # driver has finished.
-    done: queue_module.SimpleQueue[_Result | BaseException | None] = queue_module.SimpleQueue()
-
-    def take() -> SweepTask | None:
-        with lock:
-            return queue.popleft() if queue else None
-
-    def drive(pool: concurrent.futures.ProcessPoolExecutor) -> None:
-        try:
-            while (task := take()) is not None:
-                done.put((task, *pool.submit(_guarded, task).result()))
-        except BaseException as error:  # a broken pool: the sweep stops with it
-            done.put(error)
-        finally:
-            done.put(None)
-
-    running = workers - 1
-
-    def collect(until_finished: bool) -> Iterator[_Result]:
-        """The drivers' results so far, or (``until_finished``) all until they finish."""
-        nonlocal running
-        while running and (until_finished or not done.empty()):
-            item = done.get()
-            if item is None:
-                running -= 1
-            elif isinstance(item, BaseException):
-                raise item
-            else:
-                yield item
-
-    context = multiprocessing.get_context("spawn")
-    with concurrent.futures.ProcessPoolExecutor(
-        workers - 1, mp_context=context, initializer=one_blas_thread
-    ) as pool:
-        for _ in range(workers - 1):
-            threading.Thread(target=drive, args=(pool,), daemon=True).start()
-        try:
-            while (mine := take()) is not None:
-                with threadpool_limits(limits=1, user_api="blas"):  # as the pool's workers
-                    result = _guarded(mine)
-                yield (mine, *result)
-                yield from collect(until_finished=False)
-            yield from collect(until_finished=True)
-        except GeneratorExit:  # the consumer stopped: nothing more can be handed over
-            with lock:
-                queue.clear()
-            raise
-        except BaseException as error:
-            # Interrupted (Ctrl-C, a broken pool, an unexpected error in a task): no new
-            # task starts; the results finished or in flight are handed over to be stored
-            # (so a rerun resumes after them), then the error goes on.
-            with lock:
-                queue.clear()
-            try:
-                yield from collect(until_finished=True)
-            except Exception as later:  # a second failure must not hide the first
-                _LOG.error("while handing over the finished sweep tasks: %r", later)
-            raise error
-
-
-def _dask_results(tasks: Sequence[SweepTask], scheduler: str) -> Iterator[_Result]:
+def _dask_results(
+    tasks: Sequence[SweepTask], scheduler: str
+) -> Iterator[tuple[SweepTask, _Outcome]]:
     try:
         from distributed import Client, as_completed
     except ModuleNotFoundError as error:  # pragma: no cover - the test extra has it
@@ -471,7 +412,7 @@ def _dask_results(tasks: Sequence[SweepTask], scheduler: str) -> Iterator[_Resul
             for task in tasks
         }
         for future in as_completed(futures):
-            yield (futures[future], *future.result())
+            yield futures[future], future.result()
     finally:
         client.close()
 
@@ -492,8 +433,38 @@ def _progress_bar(total: int, done: int, enabled: bool):  # -> tqdm or _NoBar
     return tqdm(total=total, initial=done, unit="task", desc="sweep", dynamic_ncols=True)
 
 
+_AXIS_FORMS = "'start:stop:step' (stop included, step > 0) or comma-separated numbers"
+
+
+def _axis_range(spec: str, name: str) -> tuple[float, float, int]:
+    """``(start, step, count)`` of a ``"start:stop:step"`` axis."""
+    try:
+        start, stop, step = (float(part) for part in spec.strip().split(":"))
+    except ValueError:
+        raise ParameterError(name, spec, _AXIS_FORMS, "rmp-pin sweep") from None
+    if not (all(map(math.isfinite, (start, stop, step))) and step > 0.0 and stop >= start):
+        raise ParameterError(name, spec, _AXIS_FORMS, "rmp-pin sweep")
+    steps = (stop - start) / step
+    if not math.isfinite(steps):
+        raise ParameterError(name, spec, "a step not vanishingly small against stop - start")
+    return start, step, math.floor(steps + 1e-9) + 1
+
+
+def axis_size(spec: str, name: str) -> int:
+    """How many values :func:`parse_axis` gives for ``spec``, counted without making them.
+
+    Raises:
+        ParameterError: As :func:`parse_axis`.
+    """
+    if ":" in spec:
+        return _axis_range(spec, name)[2]
+    return len(parse_axis(spec, name))  # a list holds no more values than its text
+
+
 def parse_axis(spec: str, name: str) -> list[float]:
     """Values of a sweep axis from ``"start:stop:step"`` (stop included) or ``"a,b,c"``.
+
+    Count them first with :func:`axis_size`: ``"0:1e9:1e-9"`` has 10^18 values.
 
     Args:
         spec: The text, for example ``"0:180:30"`` or ``"1,2,3"``.
@@ -503,31 +474,52 @@ def parse_axis(spec: str, name: str) -> list[float]:
         ParameterError: If the text is neither form, a value is not a finite number, the
             step is not > 0, or ``stop < start``.
     """
-    allowed = "'start:stop:step' (stop included, step > 0) or comma-separated numbers"
-    text = spec.strip()
-    try:
-        if ":" in text:
-            start, stop, step = (float(part) for part in text.split(":"))
-            if not (step > 0.0 and stop >= start) or not all(
-                map(math.isfinite, (start, stop, step))
-            ):
-                raise ValueError(text)
-            count = math.floor((stop - start) / step + 1e-9) + 1
-            values = [start + i * step for i in range(count)]
-        else:
-            values = [float(part) for part in text.split(",")]
-    except ValueError:
-        raise ParameterError(name, spec, allowed, "rmp-pin sweep") from None
+    if ":" in spec:
+        start, step, count = _axis_range(spec, name)
+        values = [start + i * step for i in range(count)]
+    else:
+        try:
+            values = [float(part) for part in spec.strip().split(",")]
+        except ValueError:
+            raise ParameterError(name, spec, _AXIS_FORMS, "rmp-pin sweep") from None
     if not values or not all(math.isfinite(v) for v in values):
-        raise ParameterError(name, spec, allowed, "rmp-pin sweep")
+        raise ParameterError(name, spec, _AXIS_FORMS, "rmp-pin sweep")
     return [round(v, 9) for v in values]
 
 
+def check_task_count(axis_sizes: Mapping[str, int], max_tasks: int = MAX_TASKS) -> int:
+    """The number of tasks of a sweep, the product of its axes' sizes, if at most ``max_tasks``.
+
+    Args:
+        axis_sizes: Values per axis, by the name the user knows it by (``"--headings"``).
+        max_tasks: The cap (default :data:`MAX_TASKS`).
+
+    Raises:
+        ParameterError: If the sweep has more than ``max_tasks`` tasks; the message gives
+            the count and each axis's size.
+    """
+    count = math.prod(axis_sizes.values())
+    if count > max_tasks:
+        sizes = " x ".join(f"{name} {size:,}" for name, size in axis_sizes.items())
+        raise ParameterError(
+            "tasks",
+            count,
+            f"at most {max_tasks:,} tasks ({sizes}): a larger step, fewer values, "
+            "or a higher --max-tasks",
+            "rmp-pin sweep",
+        )
+    return count
+
+
 __all__ = [
+    "MAX_TASKS",
     "SWEEP_COLUMNS",
     "SWEEP_MODELS",
+    "TASK_COLUMNS",
     "SweepOutcome",
     "SweepTask",
+    "axis_size",
+    "check_task_count",
     "merge_task_files",
     "parse_axis",
     "run_sweep",

@@ -39,7 +39,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -47,12 +46,12 @@ import pandas as pd
 
 from controllers.registry import MODEL_NAMES, Setup, model_parameters
 from controllers.vmc.gains import CapturePointGains
-from rmp_pin.exceptions import ParameterError
+from rmp_pin.exceptions import ParameterError, SimulationError
 from rmp_pin.motion.deck_motion import DeckMotion
 from rmp_pin.person.parameters import RmpParameters
 from rmp_pin.simulation import SimulationSettings
 from validation.studies.trials import run_setup
-from validation.studies.workers import one_blas_thread
+from validation.studies.workers import map_in_workers
 
 from .gain_search import SearchResult, double_halve_search
 from .scoring import COUNT_COLUMNS, DEFAULT_WINDOW_S, check_window, score_runs, total
@@ -217,7 +216,11 @@ def predict_mii_times(
 
 
 def _predict_star(args: tuple) -> np.ndarray:
-    return predict_mii_times(*args)
+    """:func:`predict_mii_times` of one job; a simulation error names the trial."""
+    try:
+        return predict_mii_times(*args)
+    except SimulationError as error:
+        raise SimulationError(f"trial {args[0].trial_id!r}: {error}") from error
 
 
 def _events(trials: Sequence[TuningTrial], times: Sequence[np.ndarray]) -> pd.DataFrame:
@@ -247,7 +250,8 @@ def evaluate(
         window_s: Agreement window [s] (thesis §5.5).
         parameters: Base person parameters (thesis §4.4 by default).
         settings: Simulation settings.
-        workers: Processes simulating trials in parallel (1: in this process).
+        workers: Workers simulating trials side by side, this process one of them
+            (:func:`validation.studies.workers.map_in_workers`; 1: all in this process).
 
     Returns:
         One row per trial (index ``trial_id``) and a last ``"Total"`` row, with
@@ -263,13 +267,7 @@ def evaluate(
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ParameterError("workers", workers, "an integer >= 1", owner)
     jobs = [(trial, float(gain), gain_name, parameters, settings) for trial in trials]
-    if workers == 1 or len(trials) == 1:
-        predicted = [_predict_star(job) for job in jobs]
-    else:
-        with ProcessPoolExecutor(
-            max_workers=min(workers, len(trials)), initializer=one_blas_thread
-        ) as pool:
-            predicted = list(pool.map(_predict_star, jobs))
+    predicted = map_in_workers(_predict_star, jobs, workers)
     observed = _events(trials, [np.asarray(t.observed_mii_times_s) for t in trials])
     per_trial = score_runs(
         observed, _events(trials, predicted), window_s, run_ids=[t.trial_id for t in trials]
@@ -308,7 +306,7 @@ def tune_gain(
         max_evaluations: Budget of distinct gains; each simulates every trial.
         parameters: Base person parameters (thesis §4.4 by default).
         settings: Simulation settings.
-        workers: Processes simulating the trials of one evaluation in parallel.
+        workers: Workers simulating the trials of one evaluation side by side.
 
     Returns:
         The best gain and every evaluation with its pooled counts.

@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
-import concurrent.futures
 import multiprocessing
+import os
+import signal
+import subprocess
+import sys
 import time
+from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -12,16 +16,18 @@ import pytest
 from validation.cli.main import main
 from validation.render.operability_plot import plot_operability
 from validation.studies.sweep import (
+    MAX_TASKS,
     SWEEP_COLUMNS,
+    TASK_COLUMNS,
     SweepTask,
+    axis_size,
     parse_axis,
     run_sweep,
     sweep_tasks,
     task_path,
 )
-from validation.studies.workers import one_blas_thread
 
-REPRODUCIBLE = [c for c in SWEEP_COLUMNS if c != "wall_time_s"]
+REPO = Path(__file__).resolve().parents[3]
 
 
 def _tiny_sweep(duration_s: float = 4.0, base_seed: int = 7) -> list[SweepTask]:
@@ -70,14 +76,14 @@ def test_rerunning_after_deleting_one_task_file_reruns_only_that_task(finished):
     again = run_sweep(tasks, out, progress=False)
     assert again.ran == (tasks[1].task_id,)
     assert len(again.skipped) == len(tasks) - 1
-    pd.testing.assert_frame_equal(again.table[REPRODUCIBLE], before[REPRODUCIBLE])
+    pd.testing.assert_frame_equal(again.table, before)
 
 
 def test_the_same_base_seed_gives_the_same_table_and_another_gives_other_seas(tmp_path):
     tasks = _tiny_sweep()[:2]
     one = run_sweep(tasks, tmp_path / "a", progress=False).table
     two = run_sweep(tasks, tmp_path / "b", progress=False).table
-    pd.testing.assert_frame_equal(one[REPRODUCIBLE], two[REPRODUCIBLE])
+    pd.testing.assert_frame_equal(one, two)
     other = _tiny_sweep(base_seed=8)[:2]
     assert {t.seed for t in other}.isdisjoint({t.seed for t in tasks})
     # The seed depends on the sea only: every model and stance of a sea shares it.
@@ -94,7 +100,7 @@ def test_a_dask_cluster_gives_the_same_table_as_local_worker_processes(tmp_path)
         dask = run_sweep(
             tasks, tmp_path / "dask", scheduler=cluster.scheduler_address, progress=False
         ).table
-    pd.testing.assert_frame_equal(dask[REPRODUCIBLE], local[REPRODUCIBLE])
+    pd.testing.assert_frame_equal(dask, local)
 
 
 def test_three_local_workers_this_process_among_them_give_the_one_worker_table(tmp_path):
@@ -102,43 +108,51 @@ def test_three_local_workers_this_process_among_them_give_the_one_worker_table(t
     one = run_sweep(tasks, tmp_path / "one", workers=1, progress=False).table
     three = run_sweep(tasks, tmp_path / "three", workers=3, progress=False)
     assert sorted(three.ran) == sorted(t.task_id for t in tasks)
-    pd.testing.assert_frame_equal(three.table[REPRODUCIBLE], one[REPRODUCIBLE])
+    pd.testing.assert_frame_equal(three.table, one)
 
 
-def test_an_interrupted_local_sweep_keeps_what_the_workers_finished(tmp_path, monkeypatch):
-    import contextlib
+def test_the_table_file_is_byte_identical_on_a_rerun_and_the_wall_times_stay_in_the_task_files(
+    tmp_path,
+):
+    tasks = _tiny_sweep()[:3]
+    run_sweep(tasks, tmp_path / "one", workers=1, progress=False)
+    run_sweep(tasks, tmp_path / "two", workers=2, progress=False)
+    table = (tmp_path / "one" / "sweep.parquet").read_bytes()
+    assert table == (tmp_path / "two" / "sweep.parquet").read_bytes()
+    for task in tasks:
+        row = pd.read_parquet(task_path(tmp_path / "one", task))
+        assert dict(row.dtypes.astype(str)) == TASK_COLUMNS
+        assert row.loc[0, "wall_time_s"] > 0.0
 
+
+def test_an_interrupted_local_sweep_stores_every_result_it_handed_over_and_a_rerun_resumes(
+    tmp_path, monkeypatch
+):
     import validation.studies.sweep as sweep_module
 
     tasks = _tiny_sweep()
+    store = sweep_module._store
+    handed_over: list[str] = []
 
-    @contextlib.contextmanager
-    def interrupted(**_limits):
-        # This process's own first task (the pool's workers never call this): long
-        # enough for the worker to start and finish others, then an error that is not an
-        # rmp-pin error, as Ctrl-C would be.
-        time.sleep(8.0)
-        raise RuntimeError("interrupted")
-        yield
+    def store_then_interrupt(out_dir, task, row):
+        # Ctrl-C just after the first result is stored; the results handed over after
+        # it are stored as well.
+        store(out_dir, task, row)
+        handed_over.append(task.task_id)
+        if len(handed_over) == 1:
+            raise KeyboardInterrupt
 
-    monkeypatch.setattr(sweep_module, "threadpool_limits", interrupted)
-    with pytest.raises(RuntimeError, match="interrupted"):
+    monkeypatch.setattr(sweep_module, "_store", store_then_interrupt)
+    with pytest.raises(KeyboardInterrupt):
         run_sweep(tasks, tmp_path, workers=2, progress=False)
+    assert multiprocessing.active_children() == []  # the worker process has ended
     stored = sorted(p.stem for p in (tmp_path / "tasks").glob("*.parquet"))
-    assert stored  # the worker's results were stored although the sweep failed
-    assert len(stored) < len(tasks)
+    assert stored == sorted(handed_over) and stored
+    monkeypatch.setattr(sweep_module, "_store", store)
     rerun = run_sweep(tasks, tmp_path, workers=1, progress=False)
     assert sorted(rerun.skipped) == stored
+    assert sorted(rerun.ran) == sorted(t.task_id for t in tasks if t.task_id not in stored)
     assert len(rerun.table) == len(tasks)
-
-
-def test_a_worker_process_runs_its_blas_on_one_thread():
-    context = multiprocessing.get_context("spawn")
-    with concurrent.futures.ProcessPoolExecutor(
-        1, mp_context=context, initializer=one_blas_thread
-    ) as pool:
-        threads = pool.submit(_blas_threads).result()
-    assert threads == [1]
 
 
 @pytest.mark.parametrize(
@@ -200,10 +214,137 @@ def test_the_polar_plot_refuses_a_table_without_the_rate_column(tmp_path):
         plot_operability(table, tmp_path / "x.png")
 
 
-def _blas_threads() -> list[int]:
-    import numpy  # noqa: F401  (loads the BLAS)
-    from threadpoolctl import threadpool_info
+# --- the size of a sweep ------------------------------------------------------------------
 
-    return sorted(
-        {info["num_threads"] for info in threadpool_info() if info["user_api"] == "blas"}
+
+@pytest.mark.parametrize("spec", ["0:180:30", "0:180:7", "0.5:0.7:0.1", "3", "1,2,3", "0:0:1"])
+def test_an_axis_is_counted_as_many_values_as_it_gives(spec):
+    assert axis_size(spec, "--headings") == len(parse_axis(spec, "--headings"))
+
+
+def test_an_absurd_sweep_is_refused_with_its_task_count_before_any_output(tmp_path, capsys):
+    out = tmp_path / "out"
+    argv = ["sweep", "--headings", "0:1e9:1e-9", "--hs", "3", "--stance-deg", "0,90"]
+    argv += ["--models", "graham", "--out", str(out)]
+    start = time.monotonic()
+    assert main(argv) == 2
+    assert time.monotonic() - start < 5.0  # counted, never materialised
+    error = capsys.readouterr().err
+    assert f"2000000000000000002 is not allowed: expected at most {MAX_TASKS:,} tasks" in error
+    assert "(--headings 1,000,000,000,000,000,001 x --hs 1 x --stance-deg 2 x --models 1)" in error
+    assert "--max-tasks" in error
+    assert not out.exists()
+
+
+def test_a_step_too_small_to_count_is_refused_naming_the_option(tmp_path, capsys):
+    argv = ["sweep", "--headings", "0:1e300:1e-300", "--models", "graham", "--out", str(tmp_path)]
+    assert main(argv) == 2
+    assert "--headings" in capsys.readouterr().err
+
+
+def test_max_tasks_sets_the_cap_of_the_command(tmp_path, capsys):
+    argv = ["sweep", "--headings", "0,90", "--hs", "3,5", "--stance-deg", "90"]
+    argv += ["--models", "graham", "--duration", "10", "--workers", "1", "--no-progress"]
+    assert main([*argv, "--out", str(tmp_path / "a"), "--max-tasks", "3"]) == 2
+    assert "rmp-pin sweep.tasks = 4 is not allowed: expected at most 3 tasks" in (
+        capsys.readouterr().err
     )
+    assert not (tmp_path / "a").exists()
+    assert main([*argv, "--out", str(tmp_path / "b"), "--max-tasks", "4"]) == 0
+
+
+# --- a sweep killed from outside ----------------------------------------------------------
+
+BOUND_S = 120.0  # a bound on every wait below; none is reached when the code is right
+
+
+def _stat(pid: int) -> list[str] | None:
+    """Fields of ``/proc/PID/stat`` after the command name (state, ppid, ...); None: gone."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except (FileNotFoundError, ProcessLookupError, IndexError):
+        return None
+
+
+def _alive(pid: int) -> bool:
+    fields = _stat(pid)
+    return fields is not None and fields[0] != "Z"  # a zombie has ended
+
+
+def _descendants(pid: int) -> set[int]:
+    children: dict[int, list[int]] = {}
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit() and (fields := _stat(int(entry.name))) is not None:
+            children.setdefault(int(fields[1]), []).append(int(entry.name))
+    found, todo = set(), [pid]
+    while todo:
+        for child in children.get(todo.pop(), []):
+            found.add(child)
+            todo.append(child)
+    return found
+
+
+def _cmdline(pid: int) -> str:
+    try:
+        return Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode()
+    except OSError:
+        return ""
+
+
+def _start_sweep(out: Path, stderr) -> subprocess.Popen:
+    """A 2-worker sweep of quick tasks then slow ones, waited for until it has stored a
+    task and its worker process runs."""
+    argv = ["sweep", "--models", "graham,rmp", "--headings", "0:180:10", "--hs", "3"]
+    argv += ["--stance-deg", "90", "--duration", "600", "--workers", "2", "--no-progress"]
+    sweep = subprocess.Popen(
+        [sys.executable, "-m", "validation", *argv, "--out", str(out)],
+        cwd=REPO,
+        env={**os.environ, "PYTHONPATH": str(REPO)},
+        stdout=subprocess.DEVNULL,
+        stderr=stderr,
+    )
+    deadline = time.monotonic() + BOUND_S
+    while not (
+        any((out / "tasks").glob("*.parquet"))
+        and any("spawn_main" in _cmdline(p) for p in _descendants(sweep.pid))
+    ):
+        assert sweep.poll() is None, "the sweep ended before it could be signalled"
+        assert time.monotonic() < deadline, "the sweep never started its worker"
+        time.sleep(0.1)
+    return sweep
+
+
+def _wait_until_gone(pids: set[int]) -> set[int]:
+    deadline = time.monotonic() + BOUND_S / 4
+    while (alive := {p for p in pids if _alive(p)}) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    return alive
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
+def test_sigterm_stops_a_sweep_cleanly_keeping_its_finished_tasks_and_no_child_survives(
+    tmp_path,
+):
+    out = tmp_path / "out"
+    with open(tmp_path / "stderr.txt", "w") as stderr:
+        sweep = _start_sweep(out, stderr)
+        stored = set((out / "tasks").glob("*.parquet"))
+        children = _descendants(sweep.pid)
+        sweep.send_signal(signal.SIGTERM)
+        status = sweep.wait(timeout=BOUND_S / 2)
+    assert status == 130
+    assert "rmp-pin sweep: interrupted" in (tmp_path / "stderr.txt").read_text()
+    assert stored <= set((out / "tasks").glob("*.parquet"))  # nothing finished is lost
+    assert not [p for p in out.rglob(".*")]  # no temporary file left
+    assert _wait_until_gone(children) == set()
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
+def test_the_workers_and_the_resource_tracker_end_when_a_sweep_is_killed(tmp_path):
+    with open(tmp_path / "stderr.txt", "w") as stderr:
+        sweep = _start_sweep(tmp_path / "out", stderr)
+        children = _descendants(sweep.pid)
+        assert any("resource_tracker" in _cmdline(p) for p in children)
+        sweep.kill()
+        assert sweep.wait(timeout=BOUND_S / 2) == -signal.SIGKILL
+    assert _wait_until_gone(children) == set()
