@@ -2,7 +2,7 @@
 
 :func:`run_in_workers` runs a function on every item of a list on ``N`` workers and hands
 each result to a callback in this process as it finishes; :func:`map_in_workers` returns
-the results in the items' order. Both :mod:`validation.studies.sweep`,
+the results in the items' order. :mod:`validation.studies.sweep`,
 :mod:`validation.studies.demo` and :mod:`validation.thesis.tuning` use them.
 
 One BLAS thread per worker. A worker is one core's worth of work. With OpenBLAS's
