@@ -26,6 +26,7 @@ from validation.studies.demo import (
     mii_count_table,
     run_demo,
 )
+from validation.studies.workers import sigterm_as_interrupt
 
 NAME = "demo"
 HELP = "5-minute IP and RMP trials at 0°, 45° and 90° on the built-in sea; MII counts"
@@ -83,7 +84,10 @@ def run(args: argparse.Namespace) -> int:
         check_writable(out / task.name, folder=True, flag="--out", owner=TRIAL_OWNER)
     claim_output_folder(out, DEMO_OWNER)
     start = time.perf_counter()
-    with tqdm(total=len(tasks), unit="trial", desc="demo", leave=False) as bar:
+    with (
+        sigterm_as_interrupt(),
+        tqdm(total=len(tasks), unit="trial", desc="demo", leave=False) as bar,
+    ):
         trials = run_demo(tasks, workers=args.workers, on_done=lambda _: bar.update(1))
     wall = time.perf_counter() - start
     table = mii_count_table(trials, tasks)
