@@ -17,7 +17,7 @@ quantity                        unit   range            source of the bounds
 ``peak_enhancement``            –      [1, 7]           JONSWAP γ range, DNV-RP-C205 §3.5.5
 ``wave_heading_deg``            deg    [−360, 360]      our choice: an angle within one turn
 ``sweep_wave_heading_deg``      deg    [0, 360]         the sweep's directions, one turn
-``ship_speed_m_s``              m/s    [0, 30]          our choice: ≈ 58 kn, above ships' speeds
+``ship_speed_mps``              m/s    [0, 30]          our choice: ≈ 58 kn, above ships' speeds
 ``ship_length_m``               m      (0, 500]         longest ship built: 458 m (Seawise Giant)
 ``ship_beam_m``                 m      (0, 150]         our choice (crane vessel Pioneering
                                                         Spirit: 124 m)
@@ -33,8 +33,8 @@ quantity                        unit   range            source of the bounds
                                                         mean position
 ``record_roll_pitch_rad``       rad    [−1, 1]          ≈ 57°, which no ship survives
 ``record_yaw_rad``              rad    [−1e5, 1e5]      our choice: 16 000 turns (unwrapped)
-``record_linear_rate_m_s``      m/s    [−50, 50]        our choice: 10× a ship's heave velocity
-``record_angular_rate_rad_s``   rad/s  [−2π, 2π]        our choice: one turn per second
+``record_linear_rate_mps``      m/s    [−50, 50]        our choice: 10× a ship's heave velocity
+``record_angular_rate_radps``   rad/s  [−2π, 2π]        our choice: one turn per second
 ==============================  =====  ===============  =========================================
 
 WMO 2016: World Meteorological Organization, "WMO verifies 3 new extreme weather
@@ -149,7 +149,7 @@ SWEEP_WAVE_HEADING = Limit(
     "the sweep's mean wave directions in the ship frame, one turn",
 )
 SHIP_SPEED = Limit(
-    "ship_speed_m_s", "m/s", 0.0, 30.0, "our choice: about 58 knots, above ships' speeds"
+    "ship_speed_mps", "m/s", 0.0, 30.0, "our choice: about 58 knots, above ships' speeds"
 )
 SHIP_LENGTH = Limit(
     "ship_length_m",
@@ -213,14 +213,14 @@ RECORD_ROLL_PITCH = Limit(
 )
 RECORD_YAW = Limit("record_yaw_rad", "rad", -1e5, 1e5, "our choice: 16 000 turns once unwrapped")
 RECORD_LINEAR_RATE = Limit(
-    "record_linear_rate_m_s",
+    "record_linear_rate_mps",
     "m/s",
     -50.0,
     50.0,
     "our choice: 10 times a ship's largest heave velocity",
 )
 RECORD_ANGULAR_RATE = Limit(
-    "record_angular_rate_rad_s",
+    "record_angular_rate_radps",
     "rad/s",
     -2.0 * math.pi,
     2.0 * math.pi,

@@ -170,7 +170,7 @@ def default_sea_ship_motion(
     sea_state: SeaState | None = None,
     hull: HullParameters | None = None,
     wave_heading_deg: float | None = None,
-    speed_m_s: float | None = None,
+    speed_mps: float | None = None,
     duration_s: float = DEFAULT_DURATION_S,
     seed: int = DEFAULT_SEED,
     n_frequencies: int = DEFAULT_N_FREQUENCIES,
@@ -182,7 +182,7 @@ def default_sea_ship_motion(
         hull: ``None``: :func:`research_vessel_hull`.
         wave_heading_deg: Mean direction of wave propagation in the ship frame [deg]
             (180 head sea, 90 beam sea from starboard); ``None``: 135.
-        speed_m_s: Ship speed [m/s]; ``None``: 2.5.
+        speed_mps: Ship speed [m/s]; ``None``: 2.5.
         duration_s: Length of the run [s].
         seed: Seed of the random sea.
         n_frequencies: Number of wave components (400: the short-crested roll variance
@@ -192,7 +192,7 @@ def default_sea_ship_motion(
         sea_state=trial_sea_state() if sea_state is None else sea_state,
         hull=research_vessel_hull() if hull is None else hull,
         wave_heading_rad=math.radians(_preset(wave_heading_deg, TRIAL_WAVE_HEADING_DEG)),
-        speed_m_s=_preset(speed_m_s, TRIAL_SPEED_M_S),
+        speed_mps=_preset(speed_mps, TRIAL_SPEED_M_S),
         seed=seed,
         n_frequencies=n_frequencies,
         duration_s=duration_s,
@@ -208,7 +208,7 @@ def default_sea_deck_motion(
     sea_state: SeaState | None = None,
     hull: HullParameters | None = None,
     wave_heading_deg: float | None = None,
-    speed_m_s: float | None = None,
+    speed_mps: float | None = None,
 ) -> DeckMotion:
     """The built-in default sea at the person's foot: preset ship, sea and lab deck point.
 
@@ -227,13 +227,13 @@ def default_sea_deck_motion(
         sea_state: ``None``: :func:`trial_sea_state`.
         hull: ``None``: :func:`research_vessel_hull`.
         wave_heading_deg: See :func:`default_sea_ship_motion`.
-        speed_m_s: See :func:`default_sea_ship_motion`.
+        speed_mps: See :func:`default_sea_ship_motion`.
     """
     motion = default_sea_ship_motion(
         sea_state=sea_state,
         hull=hull,
         wave_heading_deg=wave_heading_deg,
-        speed_m_s=speed_m_s,
+        speed_mps=speed_mps,
         duration_s=duration_s,
         seed=seed,
     )

@@ -67,25 +67,25 @@ class WaveComponents:
     """The regular waves a :class:`SeaStateShipMotion` is made of (``N`` of each).
 
     Attributes:
-        wave_frequency_rad_s: ``ω_i`` [rad/s].
+        wave_frequency_radps: ``ω_i`` [rad/s].
         direction_rad: ``β_i``, direction of propagation in the ship frame [rad].
         amplitude_m: ``a_i = √(2 S(ω_i) Δω)`` [m].
         phase_rad: ``ε_i`` [rad], the elevation's phase at the reference point at t = 0.
-        encounter_frequency_rad_s: Signed ``ω_e,i`` [rad/s] (before folding).
-        bin_width_rad_s: ``Δω`` [rad/s].
+        encounter_frequency_radps: Signed ``ω_e,i`` [rad/s] (before folding).
+        bin_width_radps: ``Δω`` [rad/s].
     """
 
-    wave_frequency_rad_s: NDArray[np.float64]
+    wave_frequency_radps: NDArray[np.float64]
     direction_rad: NDArray[np.float64]
     amplitude_m: NDArray[np.float64]
     phase_rad: NDArray[np.float64]
-    encounter_frequency_rad_s: NDArray[np.float64]
-    bin_width_rad_s: float
+    encounter_frequency_radps: NDArray[np.float64]
+    bin_width_radps: float
 
 
 def sum_of_sinusoids(
     time_s: NDArray[np.float64],
-    omega_rad_s: NDArray[np.float64],
+    omega_radps: NDArray[np.float64],
     coefficients: NDArray[np.complex128],
 ) -> NDArray[np.float64]:
     """``Re Σ_i c_ij exp(i ω_i t)`` at ``n`` times, as matrix products in blocks of times.
@@ -97,7 +97,7 @@ def sum_of_sinusoids(
 
     Args:
         time_s: Times [s], shape (n,).
-        omega_rad_s: Frequencies [rad/s], shape (m,).
+        omega_radps: Frequencies [rad/s], shape (m,).
         coefficients: Complex amplitudes, shape (m, p).
 
     Returns:
@@ -110,21 +110,21 @@ def sum_of_sinusoids(
         tolerance = 1e-12 * max(1.0, abs(float(time_s[-1])), abs(float(time_s[0])))
         if step > 0.0 and np.all(np.abs(np.diff(time_s) - step) <= tolerance):
             c_re, c_im = coefficients.real, coefficients.imag
-            table = np.exp(1j * np.outer(np.arange(_UNIFORM_BLOCK) * step, omega_rad_s))
+            table = np.exp(1j * np.outer(np.arange(_UNIFORM_BLOCK) * step, omega_radps))
             t_re, t_im = table.real, table.imag
             for start in range(0, n, _UNIFORM_BLOCK):
                 count = min(_UNIFORM_BLOCK, n - start)
-                base = np.exp(1j * omega_rad_s * time_s[start])
+                base = np.exp(1j * omega_radps * time_s[start])
                 b_re, b_im = base.real, base.imag
                 e_re = t_re[:count] * b_re - t_im[:count] * b_im
                 e_im = t_re[:count] * b_im + t_im[:count] * b_re
                 out[start : start + count] = e_re @ c_re - e_im @ c_im
             return out
-    m = omega_rad_s.shape[0]
+    m = omega_radps.shape[0]
     stacked = np.vstack([coefficients.real, -coefficients.imag])  # (2m, p)
     step_n = max(1, _CHUNK_ELEMENTS // max(m, 1))
     for start in range(0, n, step_n):
-        phase = np.outer(time_s[start : start + step_n], omega_rad_s)
+        phase = np.outer(time_s[start : start + step_n], omega_radps)
         out[start : start + step_n] = np.hstack([np.cos(phase), np.sin(phase)]) @ stacked
     return out
 
@@ -141,10 +141,10 @@ class SeaStateShipMotion(ShipMotion):
         hull: Hull dimensions and roll properties.
         wave_heading_rad: Mean direction of wave propagation in the ship frame ``β`` [rad]:
             π head sea, π/2 beam sea from starboard, 0 following sea.
-        speed_m_s: Ship speed through the water ``U`` [m/s], ≥ 0.
+        speed_mps: Ship speed through the water ``U`` [m/s], ≥ 0.
         seed: Seed of the random phases, frequency offsets and directions (≥ 0).
         n_frequencies: Number of wave components ``N`` (≥ 2).
-        frequency_range_rad_s: ``(ω_lo, ω_hi)`` [rad/s]; ``None`` means
+        frequency_range_radps: ``(ω_lo, ω_hi)`` [rad/s]; ``None`` means
             ``(0.4, 5.0) × ω_p`` (stored resolved).
         duration_s: Length of time the motion is used for [s] (> 0, may be ``inf``); the
             sinusoids are defined at all times.
@@ -153,10 +153,10 @@ class SeaStateShipMotion(ShipMotion):
     sea_state: SeaState
     hull: HullParameters
     wave_heading_rad: float = math.pi
-    speed_m_s: float = 0.0
+    speed_mps: float = 0.0
     seed: int = 0
     n_frequencies: int = 200
-    frequency_range_rad_s: tuple[float, float] | None = None
+    frequency_range_radps: tuple[float, float] | None = None
     duration_s: float = math.inf  # a field in place of ShipMotion's property
     _components: WaveComponents = field(init=False, repr=False)
     _encounter_folded: NDArray[np.float64] = field(init=False, repr=False)
@@ -172,8 +172,8 @@ class SeaStateShipMotion(ShipMotion):
                 "a finite angle [rad] (π = head sea)",
                 owner,
             )
-        if not (np.isfinite(self.speed_m_s) and self.speed_m_s >= 0.0):
-            raise ParameterError("speed_m_s", self.speed_m_s, "a finite speed ≥ 0 [m/s]", owner)
+        if not (np.isfinite(self.speed_mps) and self.speed_mps >= 0.0):
+            raise ParameterError("speed_mps", self.speed_mps, "a finite speed ≥ 0 [m/s]", owner)
         if (
             isinstance(self.seed, bool)
             or not isinstance(self.seed, (int, np.integer))
@@ -188,8 +188,8 @@ class SeaStateShipMotion(ShipMotion):
             raise ParameterError("n_frequencies", self.n_frequencies, "an integer ≥ 2", owner)
         if not (self.duration_s > 0.0 and not math.isnan(self.duration_s)):
             raise ParameterError("duration_s", self.duration_s, "a duration > 0 [s] or inf", owner)
-        omega_p = self.sea_state.spectrum.peak_frequency_rad_s
-        band = self.frequency_range_rad_s
+        omega_p = self.sea_state.spectrum.peak_frequency_radps
+        band = self.frequency_range_radps
         if band is None:
             band = (
                 FREQUENCY_RANGE_PEAK_MULTIPLES[0] * omega_p,
@@ -202,13 +202,13 @@ class SeaStateShipMotion(ShipMotion):
             or not 0.0 < band_array[0] < band_array[1]
         ):
             raise ParameterError(
-                "frequency_range_rad_s", band, "(low, high) with 0 < low < high [rad/s]", owner
+                "frequency_range_radps", band, "(low, high) with 0 < low < high [rad/s]", owner
             )
         object.__setattr__(
-            self, "frequency_range_rad_s", (float(band_array[0]), float(band_array[1]))
+            self, "frequency_range_radps", (float(band_array[0]), float(band_array[1]))
         )
         object.__setattr__(self, "wave_heading_rad", float(self.wave_heading_rad))
-        object.__setattr__(self, "speed_m_s", float(self.speed_m_s))
+        object.__setattr__(self, "speed_mps", float(self.speed_mps))
         object.__setattr__(self, "seed", int(self.seed))
         object.__setattr__(self, "n_frequencies", int(self.n_frequencies))
         object.__setattr__(self, "duration_s", float(self.duration_s))
@@ -216,7 +216,7 @@ class SeaStateShipMotion(ShipMotion):
 
     def _synthesise_components(self) -> None:
         n = self.n_frequencies
-        low, high = self.frequency_range_rad_s or (0.0, 0.0)
+        low, high = self.frequency_range_radps or (0.0, 0.0)
         rng = np.random.default_rng(self.seed)
         width = (high - low) / n
         omega = low + width * (np.arange(n) + rng.uniform(size=n))
@@ -226,8 +226,8 @@ class SeaStateShipMotion(ShipMotion):
         if spreading is not None:
             direction = direction + spreading.sample(rng, n)
         amplitude = np.sqrt(2.0 * self.sea_state.spectrum.density(omega) * width)
-        omega_e = encounter_frequency(omega, direction, self.speed_m_s)
-        rao = ShipResponse(self.hull).rao(omega, direction, self.speed_m_s)
+        omega_e = encounter_frequency(omega, direction, self.speed_mps)
+        rao = ShipResponse(self.hull).rao(omega, direction, self.speed_mps)
         elevation = amplitude * np.exp(1j * phase)
         coefficients = elevation[:, None] * rao
         # Fold ω_e < 0 to |ω_e| with the complex amplitude conjugated (same real signal).
@@ -304,9 +304,9 @@ class SeaStateShipMotion(ShipMotion):
             "sea_state": self.sea_state.describe(),
             "hull": self.hull.describe(),
             "wave_heading_deg": math.degrees(self.wave_heading_rad),
-            "speed_m_s": self.speed_m_s,
+            "speed_mps": self.speed_mps,
             "seed": self.seed,
             "n_frequencies": self.n_frequencies,
-            "frequency_range_rad_s": list(self.frequency_range_rad_s or ()),
+            "frequency_range_radps": list(self.frequency_range_radps or ()),
             "duration_s": self.duration_s if math.isfinite(self.duration_s) else None,
         }

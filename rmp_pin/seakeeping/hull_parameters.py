@@ -17,7 +17,7 @@ import numpy as np
 
 from rmp_pin.exceptions import ParameterError
 
-GRAVITY_M_S2 = 9.80665
+GRAVITY_MPS2 = 9.80665
 """Standard gravity ``g`` [m/s²]."""
 
 ROLL_GYRATION_RATIO_DEFAULT = 0.4
@@ -98,15 +98,15 @@ class HullParameters:
         return self.block_coefficient * self.beam_m
 
     @property
-    def roll_natural_frequency_rad_s(self) -> float:
+    def roll_natural_frequency_radps(self) -> float:
         """``ω_φ = √(g GM) / r_xx`` [rad/s]."""
         radius = cast(float, self.roll_gyration_radius_m)  # resolved in __post_init__
-        return math.sqrt(GRAVITY_M_S2 * self.metacentric_height_m) / radius
+        return math.sqrt(GRAVITY_MPS2 * self.metacentric_height_m) / radius
 
     @property
     def roll_natural_period_s(self) -> float:
         """``T_φ = 2π r_xx / √(g GM)`` [s] (undamped)."""
-        return 2.0 * math.pi / self.roll_natural_frequency_rad_s
+        return 2.0 * math.pi / self.roll_natural_frequency_radps
 
     @property
     def displacement_m3(self) -> float:

@@ -71,22 +71,22 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from rmp_pin.exceptions import ParameterError
-from rmp_pin.seakeeping.hull_parameters import GRAVITY_M_S2, HullParameters
+from rmp_pin.seakeeping.hull_parameters import GRAVITY_MPS2, HullParameters
 
 
 def encounter_frequency(
-    omega_rad_s: ArrayLike, wave_heading_rad: ArrayLike, speed_m_s: float
+    omega_radps: ArrayLike, wave_heading_rad: ArrayLike, speed_mps: float
 ) -> NDArray[np.float64]:
     """``ω_e = ω − ω² U cos β / g`` [rad/s] (signed; negative in fast following seas).
 
     Args:
-        omega_rad_s: Wave frequencies ``ω`` [rad/s].
+        omega_radps: Wave frequencies ``ω`` [rad/s].
         wave_heading_rad: Directions of propagation ``β`` in the ship frame [rad]
             (180° head sea).
-        speed_m_s: Ship speed ``U`` [m/s].
+        speed_mps: Ship speed ``U`` [m/s].
     """
-    omega = np.asarray(omega_rad_s, dtype=float)
-    return omega - omega**2 * speed_m_s * np.cos(wave_heading_rad) / GRAVITY_M_S2
+    omega = np.asarray(omega_radps, dtype=float)
+    return omega - omega**2 * speed_mps * np.cos(wave_heading_rad) / GRAVITY_MPS2
 
 
 def length_mean(
@@ -124,42 +124,42 @@ class ShipResponse:
     hull: HullParameters
 
     def rao(
-        self, omega_rad_s: ArrayLike, wave_heading_rad: ArrayLike, speed_m_s: float = 0.0
+        self, omega_radps: ArrayLike, wave_heading_rad: ArrayLike, speed_mps: float = 0.0
     ) -> NDArray[np.complex128]:
         """Complex RAOs ``H_j`` per unit wave amplitude, in ``DOF_NAMES`` order.
 
         Args:
-            omega_rad_s: Wave frequencies ``ω`` [rad/s], all > 0.
+            omega_radps: Wave frequencies ``ω`` [rad/s], all > 0.
             wave_heading_rad: Directions of propagation ``β`` [rad] (180° = head sea),
-                broadcast against ``omega_rad_s``.
-            speed_m_s: Ship speed ``U`` [m/s], ≥ 0.
+                broadcast against ``omega_radps``.
+            speed_mps: Ship speed ``U`` [m/s], ≥ 0.
 
         Returns:
             Shape ``broadcast(ω, β).shape + (6,)``: surge, sway, heave [m/m] and roll, pitch,
             yaw [rad/m].
         """
         omega, beta = np.broadcast_arrays(
-            np.asarray(omega_rad_s, dtype=float), np.asarray(wave_heading_rad, dtype=float)
+            np.asarray(omega_radps, dtype=float), np.asarray(wave_heading_rad, dtype=float)
         )
         if not (np.all(np.isfinite(omega)) and np.all(omega > 0.0)):
             raise ParameterError(
-                "omega_rad_s", omega_rad_s, "finite frequencies > 0 [rad/s]", type(self).__name__
+                "omega_radps", omega_radps, "finite frequencies > 0 [rad/s]", type(self).__name__
             )
         if not np.all(np.isfinite(beta)):
             raise ParameterError(
                 "wave_heading_rad", wave_heading_rad, "finite angles [rad]", type(self).__name__
             )
-        if not (np.isfinite(speed_m_s) and speed_m_s >= 0.0):
+        if not (np.isfinite(speed_mps) and speed_mps >= 0.0):
             raise ParameterError(
-                "speed_m_s", speed_m_s, "a finite speed ≥ 0 [m/s]", type(self).__name__
+                "speed_mps", speed_mps, "a finite speed ≥ 0 [m/s]", type(self).__name__
             )
-        g = GRAVITY_M_S2
+        g = GRAVITY_MPS2
         hull = self.hull
         L, T, B = hull.length_m, hull.draught_m, hull.effective_breadth_m
         k = omega**2 / g
         cos_b, sin_b = np.cos(beta), np.sin(beta)
         q = k * cos_b  # wavenumber along the ship's length, signed
-        omega_e = encounter_frequency(omega, beta, speed_m_s)
+        omega_e = encounter_frequency(omega, beta, speed_mps)
         kappa = np.exp(-k * T)
         mean_along = length_mean(q, L)
         slope_along = length_slope(q, L)
@@ -178,7 +178,7 @@ class ShipResponse:
         pitch = 1j * amplification * excitation * slope_along
 
         # Roll: 1-DOF oscillator excited by the effective transverse wave slope.
-        omega_roll = hull.roll_natural_frequency_rad_s
+        omega_roll = hull.roll_natural_frequency_radps
         zeta = hull.roll_damping_ratio
         slope_across = -1j * k * sin_b * kappa * mean_along
         roll = (

@@ -47,15 +47,15 @@ class WaveSpectrum(abc.ABC):
     peak_period_s: float
 
     @abc.abstractmethod
-    def density(self, omega_rad_s: ArrayLike) -> NDArray[np.float64]:
+    def density(self, omega_radps: ArrayLike) -> NDArray[np.float64]:
         """Spectral density ``S(ω)`` [m² s/rad]; zero for ``ω ≤ 0``.
 
         Args:
-            omega_rad_s: Wave angular frequencies [rad/s], any shape.
+            omega_radps: Wave angular frequencies [rad/s], any shape.
         """
 
     @property
-    def peak_frequency_rad_s(self) -> float:
+    def peak_frequency_radps(self) -> float:
         """``ω_p = 2π / Tp`` [rad/s]."""
         return 2.0 * math.pi / self.peak_period_s
 
@@ -167,11 +167,11 @@ class PiersonMoskowitzSpectrum(WaveSpectrum):
         for name in ("significant_wave_height_m", "peak_period_s"):
             object.__setattr__(self, name, _check_positive(getattr(self, name), name, owner))
 
-    def density(self, omega_rad_s: ArrayLike) -> NDArray[np.float64]:
+    def density(self, omega_radps: ArrayLike) -> NDArray[np.float64]:
         """``S_PM(ω)`` [m² s/rad]."""
-        omega = np.asarray(omega_rad_s, dtype=float)
+        omega = np.asarray(omega_radps, dtype=float)
         return _pierson_moskowitz(
-            np.atleast_1d(omega), self.significant_wave_height_m, self.peak_frequency_rad_s
+            np.atleast_1d(omega), self.significant_wave_height_m, self.peak_frequency_radps
         ).reshape(omega.shape)
 
 
@@ -210,15 +210,15 @@ class JonswapSpectrum(WaveSpectrum):
         object.__setattr__(self, "peak_enhancement", float(gamma))
         object.__setattr__(self, "_normalisation", _jonswap_normalisation(float(gamma)))
 
-    def density(self, omega_rad_s: ArrayLike) -> NDArray[np.float64]:
+    def density(self, omega_radps: ArrayLike) -> NDArray[np.float64]:
         """``S_J(ω)`` [m² s/rad]."""
-        omega = np.atleast_1d(np.asarray(omega_rad_s, dtype=float))
-        omega_p = self.peak_frequency_rad_s
+        omega = np.atleast_1d(np.asarray(omega_radps, dtype=float))
+        omega_p = self.peak_frequency_radps
         s_pm = _pierson_moskowitz(omega, self.significant_wave_height_m, omega_p)
         enhanced = (
             self._normalisation * s_pm * _peak_enhancement(omega / omega_p, self.peak_enhancement)
         )
-        return enhanced.reshape(np.shape(omega_rad_s))
+        return enhanced.reshape(np.shape(omega_radps))
 
     def describe(self) -> dict[str, object]:
         """Type, ``Hs``, ``Tp`` and ``γ``."""

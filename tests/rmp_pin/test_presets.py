@@ -61,7 +61,7 @@ def test_the_simulated_roll_peaks_within_the_half_power_band_of_the_natural_freq
     frequency_hz, power = welch(roll, fs=10.0, nperseg=2**14)
     peak_rad_s = 2.0 * math.pi * frequency_hz[np.argmax(power)]
     zeta = hull.roll_damping_ratio
-    omega = hull.roll_natural_frequency_rad_s
+    omega = hull.roll_natural_frequency_radps
     assert (1.0 - zeta) * omega < peak_rad_s < (1.0 + zeta) * omega
 
 
@@ -126,7 +126,7 @@ def test_options_replace_the_preset_values():
         ),
         hull=research_vessel_hull(length_m=80.0, beam_m=14.0, metacentric_height_m=1.5),
         wave_heading_deg=90.0,
-        speed_m_s=0.0,
+        speed_mps=0.0,
         duration_s=60.0,
         seed=5,
     )
@@ -139,7 +139,7 @@ def test_options_replace_the_preset_values():
     }
     assert described["hull"]["length_m"] == 80.0
     assert described["hull"]["roll_gyration_radius_m"] == pytest.approx(0.4 * 14.0)
-    assert (described["wave_heading_deg"], described["speed_m_s"], described["seed"]) == (
+    assert (described["wave_heading_deg"], described["speed_mps"], described["seed"]) == (
         90.0,
         0.0,
         5,
@@ -155,7 +155,7 @@ def test_out_of_range_options_raise_parameter_errors():
     with pytest.raises(ParameterError):
         trial_sea_state(significant_wave_height_m=-1.0)
     with pytest.raises(ParameterError):
-        default_sea_ship_motion(speed_m_s=-2.0)
+        default_sea_ship_motion(speed_mps=-2.0)
 
 
 def test_presets_import_neither_controllers_nor_validation():

@@ -150,7 +150,7 @@ def sea_ship_motion_from_args(args: argparse.Namespace, duration_s: float) -> Sh
             metacentric_height_m=args.gm_m,
         ),
         wave_heading_deg=args.wave_heading_deg,
-        speed_m_s=args.speed_mps,
+        speed_mps=args.speed_mps,
         duration_s=duration_s,
         seed=DEFAULT_SEED if args.seed is None else args.seed,
     )

@@ -26,7 +26,7 @@ def motion(**kwargs):
         "sea_state": SEA,
         "hull": HULL,
         "wave_heading_rad": math.radians(120.0),
-        "speed_m_s": 3.0,
+        "speed_mps": 3.0,
     }
     return SeaStateShipMotion(**{**defaults, **kwargs})
 
@@ -35,7 +35,7 @@ def response_m0(sea_motion):
     """∫ |H_j(ω, β)|² S(ω) dω over a fine grid, long-crested: the response spectra's m0."""
     omega = np.linspace(0.05, 8.0, 200_001)
     rao = ShipResponse(sea_motion.hull).rao(
-        omega, sea_motion.wave_heading_rad, sea_motion.speed_m_s
+        omega, sea_motion.wave_heading_rad, sea_motion.speed_mps
     )
     density = sea_motion.sea_state.spectrum.density(omega)
     return np.trapezoid(np.abs(rao) ** 2 * density[:, None], omega, axis=0)
@@ -91,7 +91,7 @@ def test_wave_elevation_gives_back_hs():
 def test_heave_periodogram_follows_rao_squared_times_spectrum():
     # Head seas with speed: ω_e = ω + ω²U/g is one-to-one, S_e(ω_e) = |H|² S / (dω_e/dω).
     speed, beta = 3.0, math.pi
-    sea_motion = motion(wave_heading_rad=beta, speed_m_s=speed, n_frequencies=600, seed=5)
+    sea_motion = motion(wave_heading_rad=beta, speed_mps=speed, n_frequencies=600, seed=5)
     dt = 0.5
     heave = sea_motion.displacements(np.arange(0.0, 8 * 3600.0, dt)).position[:, 2]
     frequency_hz, psd_per_hz = welch(heave, fs=1.0 / dt, nperseg=4096)
@@ -132,13 +132,13 @@ def test_velocity_and_acceleration_are_derivatives_of_position():
 
 def test_folding_negative_encounter_frequencies_leaves_the_signal_unchanged():
     # Fast following sea: ω_e < 0 for ω > g / U ≈ 1.4 rad/s.
-    sea_motion = motion(wave_heading_rad=0.0, speed_m_s=7.0, seed=9)
+    sea_motion = motion(wave_heading_rad=0.0, speed_mps=7.0, seed=9)
     parts = sea_motion.components
-    assert np.any(parts.encounter_frequency_rad_s < 0.0)
-    rao = ShipResponse(HULL).rao(parts.wave_frequency_rad_s, parts.direction_rad, 7.0)
+    assert np.any(parts.encounter_frequency_radps < 0.0)
+    rao = ShipResponse(HULL).rao(parts.wave_frequency_radps, parts.direction_rad, 7.0)
     t = np.linspace(0.0, 120.0, 241)
     # Direct sum with the signed encounter frequencies, no folding.
-    phase = np.outer(t, parts.encounter_frequency_rad_s) + parts.phase_rad
+    phase = np.outer(t, parts.encounter_frequency_radps) + parts.phase_rad
     direct = np.real(np.exp(1j * phase) @ (parts.amplitude_m[:, None] * rao))
     np.testing.assert_allclose(sea_motion.displacements(t).position, direct, atol=1e-12)
 
@@ -182,8 +182,8 @@ def test_csv_round_trip_gives_same_motion(tmp_path):
     [
         ({"seed": -1}, "seed"),
         ({"n_frequencies": 1}, "n_frequencies"),
-        ({"frequency_range_rad_s": (1.0, 0.5)}, "frequency_range_rad_s"),
-        ({"speed_m_s": -0.1}, "speed_m_s"),
+        ({"frequency_range_radps": (1.0, 0.5)}, "frequency_range_radps"),
+        ({"speed_mps": -0.1}, "speed_mps"),
         ({"wave_heading_rad": math.inf}, "wave_heading_rad"),
         ({"duration_s": 0.0}, "duration_s"),
     ],
@@ -210,7 +210,7 @@ def test_sea_state_rejects_bad_parameters(args, field):
 
 
 def test_default_frequency_band_is_resolved_from_the_peak_period():
-    low, high = motion().frequency_range_rad_s
+    low, high = motion().frequency_range_radps
     omega_p = 2 * math.pi / 9.0
     assert (low, high) == pytest.approx((0.4 * omega_p, 5.0 * omega_p))
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from rmp_pin.exceptions import ParameterError
-from rmp_pin.seakeeping.hull_parameters import GRAVITY_M_S2 as G
+from rmp_pin.seakeeping.hull_parameters import GRAVITY_MPS2 as G
 from rmp_pin.seakeeping.hull_parameters import HullParameters
 from rmp_pin.seakeeping.ship_response import ShipResponse, encounter_frequency, length_slope
 
@@ -99,7 +99,7 @@ def test_roll_rao_peaks_at_roll_natural_period():
     amplification = np.abs(roll / (k * np.exp(-k * HULL.draught_m)))
     zeta = HULL.roll_damping_ratio
     assert omega[np.argmax(amplification)] == pytest.approx(
-        HULL.roll_natural_frequency_rad_s * math.sqrt(1 - 2 * zeta**2), abs=2e-5
+        HULL.roll_natural_frequency_radps * math.sqrt(1 - 2 * zeta**2), abs=2e-5
     )
     assert amplification.max() == pytest.approx(1 / (2 * zeta * math.sqrt(1 - zeta**2)), rel=1e-6)
 
