@@ -6,8 +6,8 @@ adds, and asserts: exit status 2; no traceback on standard error; a message nami
 file or flag at fault; nothing written (every file and folder of the working folder, the
 inputs included, byte-identical afterwards, and nothing new).
 
-The cases are grouped by the kind of bad input. Lists named after a defect that another
-change fixes are empty on purpose: fill them when that fix merges.
+The cases are grouped by the kind of bad input; those of a defect of issue #13 are named
+after it.
 """
 
 from __future__ import annotations
@@ -516,14 +516,104 @@ BAD_OUTPUT_PATH_CASES = [
     ),
 ]
 
-# Fixed by other changes: fill these when they merge (no skip, no xfail).
-# Defect: trial-folder validation on reading; for instance an empty trial/events.csv
-# (``render trial --html o.html``) ends today in pandas' EmptyDataError and a traceback.
-TRIAL_FOLDER_READING_CASES: list[Case] = []
-EXCEPTION_PICKLING_CASES: list[Case] = []  # defect: errors raised in worker processes pickle
-NUMBER_SYNTAX_CASES: list[Case] = []  # defect: number syntax such as `1_0`
-PLAUSIBLE_RANGE_CASES: list[Case] = []  # defect: implausible values such as --speed-mps 1e6
-HUGE_DURATION_CASES: list[Case] = []  # defect: durations too long to simulate or store
+
+# Defects 4 and 5: trial folders are validated on reading (Trial.load).
+def truncated(name: str) -> Setup:
+    """``name`` cut to its first 500 bytes."""
+
+    def setup(root: Path) -> None:
+        path = root / name
+        path.write_bytes(path.read_bytes()[:500])
+
+    return setup
+
+
+TRIAL_FOLDER_READING_CASES = [
+    case(
+        "render-truncated-timeseries",
+        "render trial --html o.html",
+        "timeseries.parquet",
+        setup=truncated("trial/timeseries.parquet"),
+    ),
+    case(
+        "plot-truncated-timeseries",
+        "plot trial --output-dir o",
+        "timeseries.parquet",
+        setup=truncated("trial/timeseries.parquet"),
+    ),
+    case(
+        "render-metadata-is-a-list",
+        "render trial --html o.html",
+        "metadata.json",
+        setup=write("trial/metadata.json", "[1, 2, 3]\n"),
+    ),
+    case(
+        "plot-metadata-is-a-list",
+        "plot trial --output-dir o",
+        "metadata.json",
+        setup=write("trial/metadata.json", "[1, 2, 3]\n"),
+    ),
+    case(
+        "render-empty-events",
+        "render trial --html o.html",
+        "events.csv",
+        setup=write("trial/events.csv", ""),
+    ),
+]
+# Defect 3: a worker's error reaches the command as itself. /proc refuses every folder made
+# in it; the up-front check now finds that before any worker starts.
+EXCEPTION_PICKLING_CASES = [
+    case(
+        "demo-two-workers-into-proc",
+        "demo --out /proc/rmp-pin-corpus --duration 0.5 --no-render --workers 2",
+        "/proc/rmp-pin-corpus",
+    ),
+]
+# Defect 9: numbers are plain decimals, in records and flags alike.
+NUMBER_SYNTAX_CASES = [
+    case(
+        "simulate-underscore-in-a-record",
+        "simulate us.csv --controller pd --duration 0.5 --no-progress --out o",
+        "us.csv",
+        "surge_m",
+        setup=edited_motion("us.csv", set_cell("surge_m", 3, "1_0")),
+    ),
+    case(
+        "simulate-underscore-in-a-flag",
+        "simulate --deck regular --duration 1_0 --out o",
+        "--duration",
+    ),
+    case(
+        "tune-underscore-in-stance",
+        "tune us_trials.csv",
+        "us_trials.csv",
+        "stance_deg",
+        setup=write("us_trials.csv", TRIALS_HEADER + "t1,regular,9_0,,0.5\n"),
+    ),
+]
+# Defect 10: every physical input has a plausible range, checked up front.
+PLAUSIBLE_RANGE_CASES = [
+    case("simulate-speed-1e6", "simulate --deck sea --speed-mps 1e6 --out o", "--speed-mps"),
+    case("simulate-hs-1e6", "simulate --deck sea --hs-m 1e6 --out o", "--hs-m"),
+    case(
+        "simulate-deck-point-1e308",
+        "simulate --deck regular --deck-point-m 1e308,0,0 --out o",
+        "--deck-point-m",
+    ),
+    case(
+        "simulate-surge-1e308-in-a-record",
+        "simulate big.csv --controller pd --duration 0.5 --no-progress --out o",
+        "big.csv",
+        "surge_m",
+        setup=edited_motion("big.csv", set_cell("surge_m", 5, "1e308")),
+    ),
+]
+# Defects 1 and 2: a trial or sweep that cannot be run is refused before work.
+HUGE_DURATION_CASES = [
+    case("simulate-1e12-s", "simulate --deck sea --duration 1e12 --out o", "--duration"),
+    case("compare-1e12-s", "compare --deck sea --duration 1e12 --out o", "--duration"),
+    case("sweep-absurd-headings", "sweep --headings 0:1e9:1e-9 --out o", "--headings"),
+]
 
 CASES = [
     *BAD_FLAG_CASES,
