@@ -18,7 +18,7 @@ Two detectors, one per model configuration:
   support region; the model cannot recover by itself (no hip), so it is then reset to its
   initial upright state relative to the deck.
 
-Events form a DataFrame with the schema ``EVENT_COLUMNS``:
+Events form a DataFrame with the schema :data:`rmp_pin.schema.EVENT_COLUMNS`:
 
 ============  =======  ================================================================
 column        dtype    meaning
@@ -48,18 +48,7 @@ from rmp_pin.balance import contains, edge_crossed
 from rmp_pin.exceptions import ParameterError
 from rmp_pin.person.model import Q_ANKLE, Q_HIP, Q_LEG
 from rmp_pin.person.parameters import RmpParameters
-
-EVENT_COLUMNS: dict[str, str] = {
-    "time_s": "float64",
-    "model": "string",
-    "kind": "string",
-    "edge": "string",
-    "icp_x_m": "float64",
-    "icp_y_m": "float64",
-    "cop_x_m": "float64",
-    "cop_y_m": "float64",
-}
-EVENT_KINDS = ("mii", "fall", "reset")
+from rmp_pin.schema import EVENT_COLUMNS, EVENT_KINDS
 
 
 @dataclass(frozen=True)
@@ -283,3 +272,17 @@ class FallDetector(MiiDetector):
             edge = edge_crossed(self.parameters.support, info.capture_point_in_foot)
             return _fall_and_reset(info, edge), True
         return [], False
+
+
+__all__ = [
+    "EVENT_COLUMNS",
+    "EVENT_KINDS",
+    "CapturePointExitDetector",
+    "Event",
+    "FallDetector",
+    "MiiDetector",
+    "StepInfo",
+    "StrategySwitchDetector",
+    "events_frame",
+    "joint_limit_violated",
+]

@@ -12,11 +12,12 @@ Each control period ``T``:
    the trial started from);
 5. the integrator advances the state to ``t_{k+1}``.
 
-With the fixed-step :class:`~rmp_pin.dynamics.integrators.Rk4` the deck is sampled once,
-vectorised,
-at every stage time before the loop starts. The sampling and the loop run with one
-BLAS thread (``threadpoolctl``). It is deterministic: the same inputs give byte-identical
-outputs.
+The dynamics run through one :class:`~rmp_pin.dynamics.routes.DynamicsRoute`: the compiled
+kernel or Python (:attr:`SimulationSettings.dynamics`). The deck is sampled ahead,
+vectorised, at every stage time (:class:`~rmp_pin.motion.deck_sampler.DeckSampler`); the
+:class:`~rmp_pin.recorder.TimeseriesRecorder` fills each row by the schema's named blocks
+(:mod:`rmp_pin.schema`). The sampling and the loop run with one BLAS thread
+(``threadpoolctl``). It is deterministic: the same inputs give byte-identical outputs.
 """
 
 from __future__ import annotations
@@ -29,18 +30,29 @@ import numpy as np
 from numpy.typing import NDArray
 from threadpoolctl import threadpool_limits
 
-from rmp_pin.balance import (
-    centre_of_pressure,
-)
-from rmp_pin.controller import Command, Controller, Observation
-from rmp_pin.dynamics.deck_dynamics import forward_dynamics_full, person_acceleration_full
+from rmp_pin.balance import centre_of_pressure
+from rmp_pin.controller import Command, Controller
 from rmp_pin.dynamics.integrators import Integrator, Rk4
-from rmp_pin.dynamics.kernel import CompiledDynamics, compiled_dynamics
+from rmp_pin.dynamics.kernel import compiled_dynamics
+from rmp_pin.dynamics.routes import (
+    CompiledDynamicsRoute,
+    Disturbance,
+    DynamicsRoute,
+    PythonDynamicsRoute,
+)
 from rmp_pin.exceptions import ParameterError, SimulationError
 from rmp_pin.mii import Event, MiiDetector, StepInfo, events_frame
-from rmp_pin.motion.deck_motion import DeckMotion, DeckState
-from rmp_pin.person.model import NQ_DECK, NQ_PERSON, NV_DECK, NV_PERSON, RmpModel
-from rmp_pin.trial import Trial, timeseries_frame
+from rmp_pin.motion.deck_motion import DeckMotion
+from rmp_pin.motion.deck_sampler import DeckSampler
+from rmp_pin.person.model import NV_PERSON, RmpModel
+from rmp_pin.recorder import TimeseriesRecorder
+from rmp_pin.trial import Trial
+
+#: Index of the normal force in a wrench ``[force, torque]`` in the foot frame.
+FORCE_Z = 2
+
+#: Control periods between two ``progress`` calls.
+PROGRESS_EVERY = 100
 
 DYNAMICS_ROUTES = ("compiled", "python")
 """Values of :attr:`SimulationSettings.dynamics`."""
@@ -91,85 +103,38 @@ class SimulationSettings:
         }
 
 
-class _DeckSampler:
-    """Deck states at the stage times of a fixed-step integrator, sampled once.
-
-    Stage times lie on a uniform grid ``t0 + i·spacing``; a time off the grid (an
-    adaptive integrator's) is sampled on demand.
-    """
-
-    def __init__(self, deck_motion: DeckMotion, t0: float, spacing: float, count: int) -> None:
-        self.deck_motion = deck_motion
-        self.t0 = t0
-        self.inv_spacing = 1.0 / spacing
-        traj = deck_motion.sample(t0 + spacing * np.arange(count))
-        self.times = traj.time_s
-        self.q = traj.configuration()
-        self.v = traj.velocity_foot_local
-        self.a = traj.acceleration_foot_local
-        self.rotation = traj.rotation_foot_to_world
-        self.position = traj.position_foot_in_world
-        # The times as Python floats: the hot path's look-up then needs no numpy scalar.
-        self._times_list: list[float] = self.times.tolist()
-        # Whole-model q and v, refilled at each call (the dynamics reads them at once).
-        self._q_full = np.empty(self.q.shape[1] + NQ_PERSON)
-        self._v_full = np.empty(self.v.shape[1] + NV_PERSON)
-
-    def index(self, t: float) -> int | None:
-        i = int((t - self.t0) * self.inv_spacing + 0.5)
-        times = self._times_list
-        if 0 <= i < len(times) and abs(times[i] - t) < 1e-9:
-            return i
-        return None
-
-    def full_state(
-        self, t: float, q_person: NDArray[np.float64], v_person: NDArray[np.float64]
-    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-        """``(q, v, a_deck)`` of the whole model at ``t``.
-
-        ``q`` and ``v`` are this sampler's buffers, overwritten by the next call: use them
-        (or copy them) before calling again.
-        """
-        i = self.index(t)
-        if i is None:
-            deck = self.deck_motion.state(t)
-            qd, vd, ad = (
-                deck.configuration(),
-                deck.velocity_foot_local,
-                deck.acceleration_foot_local,
-            )
-        else:
-            qd, vd, ad = self.q[i], self.v[i], self.a[i]
-        q_full, v_full = self._q_full, self._v_full
-        q_full[:NQ_DECK] = qd
-        q_full[NQ_DECK:] = q_person
-        v_full[:NV_DECK] = vd
-        v_full[NV_DECK:] = v_person
-        return q_full, v_full, ad
-
-    def state(self, t: float) -> DeckState:
-        i = self.index(t)
-        if i is None:
-            return self.deck_motion.state(t)
-        return self.state_at(i)
-
-    def state_at(self, i: int) -> DeckState:
-        """The deck's state at sample ``i``."""
-        return DeckState(
-            self._times_list[i], self.position[i], self.rotation[i], self.v[i], self.a[i]
+def _dynamics_route(
+    rmp: RmpModel,
+    sampler: DeckSampler,
+    settings: SimulationSettings,
+    disturbance: Disturbance | None,
+) -> DynamicsRoute:
+    """The compiled route when the settings allow it (see :class:`SimulationSettings`)."""
+    integrator, period = settings.integrator, settings.control_period_s
+    if settings.dynamics == "compiled" and isinstance(integrator, Rk4) and disturbance is None:
+        return CompiledDynamicsRoute(
+            rmp, sampler, period, compiled_dynamics(rmp), integrator.steps_for(period)
         )
+    return PythonDynamicsRoute(rmp, sampler, period, integrator, disturbance)
 
 
-def _grid(period: float, n_ticks: int, integrator: Integrator) -> tuple[float, int]:
-    """Spacing and count of the deck-sampling grid.
-
-    Every stage time of a fixed-step RK4 (half steps), or only the control instants for
-    an adaptive integrator.
-    """
+def _rk4_steps(settings: SimulationSettings) -> int | None:
+    """RK4 steps per control period, or ``None`` for an adaptive integrator."""
+    integrator = settings.integrator
     if isinstance(integrator, Rk4):
-        n_sub = integrator.steps_for(period)
-        return period / (2 * n_sub), 2 * n_sub * n_ticks + 1
-    return period, n_ticks + 1
+        return integrator.steps_for(settings.control_period_s)
+    return None
+
+
+def _all_finite(*arrays: NDArray[np.float64]) -> bool:
+    """Whether every entry is finite.
+
+    A sum is finite only if every entry is (or it overflowed: absurd values anyway).
+    """
+    total = 0.0
+    for array in arrays:
+        total += sum(array.tolist())
+    return math.isfinite(total)
 
 
 def simulate(
@@ -183,7 +148,7 @@ def simulate(
     detector: MiiDetector | None = None,
     model_name: str = "rmp",
     initial_state: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
-    disturbance: Callable[[float], NDArray[np.float64]] | None = None,
+    disturbance: Disturbance | None = None,
     progress: Callable[[int], None] | None = None,
 ) -> Trial:
     """Simulate one trial.
@@ -198,8 +163,8 @@ def simulate(
         detector: MII detector; ``None`` records no events and never resets.
         model_name: Name stored in the events and metadata ("rmp", "ip", ...).
         initial_state: ``(q_person, v_person)``; default upright at rest on the deck.
-        disturbance: Optional extra generalised force ``f(t) -> (9,)`` added to the
-            command while integrating (pushes, tests).
+        disturbance: Optional extra generalised force ``f(t) -> (NV_PERSON,)`` added to the
+            command while integrating (pushes, tests); it runs the Python dynamics.
         progress: Called with the number of control periods done since the last call.
 
     Returns:
@@ -226,102 +191,53 @@ def simulate(
         raise ParameterError(
             "duration_s", duration_s, f">= one control period ({period:g} s)", "simulate"
         )
-    spacing, count = _grid(period, n_ticks, settings.integrator)
-    # One BLAS thread here too: the sampling's matrix products are small, and a second
-    # OpenBLAS thread spinning after them slowed trials run side by side in worker
-    # processes (a sweep, the demo) by ~45 % (2 workers on 2 cores: 1.5× instead of 2.0×).
-    with threadpool_limits(limits=1, user_api="blas"):
-        sampler = _DeckSampler(deck_motion, t0, spacing, count)
-    # The compiled route: per period one kernel call each for the observation's COM, the
-    # recorded row's dynamics and the RK4 steps, on the deck samples handed over once
-    # (tick k is sample ``stride·k`` of the half-step grid).
-    kernel: CompiledDynamics | None = None
-    integrator = settings.integrator
-    stride, n_sub, h_sub = 0, 0, 0.0
-    if settings.dynamics == "compiled" and isinstance(integrator, Rk4) and disturbance is None:
-        kernel = compiled_dynamics(rmp)
-        kernel.set_deck(sampler.q, sampler.v, sampler.a)
-        n_sub = integrator.steps_for(period)
-        stride, h_sub = 2 * n_sub, period / n_sub
+    sampler = DeckSampler(deck_motion, t0, period, n_ticks, _rk4_steps(settings))
+    route = _dynamics_route(rmp, sampler, settings, disturbance)
 
     q_upright = rmp.neutral_person_configuration()
     if initial_state is None:
-        q, v = q_upright.copy(), np.zeros(9)
+        q, v = q_upright.copy(), np.zeros(NV_PERSON)
     else:
         q, v = np.array(initial_state[0], float), np.array(initial_state[1], float)
     controller.reset()
     if detector is not None:
         detector.reset()
 
-    tau_held = np.zeros(9)
-
-    def applied(t: float) -> NDArray[np.float64]:
-        return tau_held if disturbance is None else tau_held + disturbance(t)
-
-    full_state = sampler.full_state  # bound once: looked up three times per period
-
-    def accel(t: float, q_p: NDArray[np.float64], v_p: NDArray[np.float64]) -> NDArray[np.float64]:
-        q_full, v_full, a_deck = full_state(t, q_p, v_p)
-        tau = tau_held if disturbance is None else tau_held + disturbance(t)
-        return person_acceleration_full(rmp, q_full, v_full, a_deck, tau)
-
-    rows: list[NDArray[np.float64]] = []
-    strategies: list[str] = []
-    infos: list[dict[str, float | str]] = []
+    recorder = TimeseriesRecorder(n_ticks + 1)
     events: list[Event] = []
-    # Every matrix here is tiny (9×9): a multi-threaded BLAS only adds synchronisation
-    # (one BLAS thread makes a trial ~1.6× faster on 2 cores), as for the sampling above.
-    # Bound to locals: the loop runs every control period.
-    deck_state, advance, step = sampler.state, settings.integrator.advance, controller.step
     try:
+        route.load(0, n_ticks)
+        # Every matrix here is tiny (9×9): a multi-threaded BLAS only adds synchronisation
+        # (one BLAS thread makes a trial ~1.6× faster on 2 cores).
         with threadpool_limits(limits=1, user_api="blas"):
             for k in range(n_ticks + 1):
                 t = t0 + k * period
-                if kernel is None:
-                    obs = Observation.of_state(rmp, deck_state(t), q, v, t)
-                else:
-                    i_tick = stride * k
-                    obs = Observation.of_state(
-                        rmp, sampler.state_at(i_tick), q, v, t, kernel.com(q, v)
-                    )
-                com, icp = obs.com, obs.capture_point_in_foot
-                command: Command = step(obs, period)
-                tau_held = np.asarray(command.tau, dtype=float)
-                # A sum is finite only if every entry is (or it overflowed: absurd torques anyway);
-                # summed as Python floats, cheaper than ndarray.sum on 9 entries.
-                if tau_held.shape != (NV_PERSON,) or not math.isfinite(sum(tau_held.tolist())):
+                observation = route.observe(k, t, q, v)
+                com, icp = observation.com, observation.capture_point_in_foot
+                command: Command = controller.step(observation, period)
+                tau = np.asarray(command.tau, dtype=float)
+                if tau.shape != (NV_PERSON,) or not _all_finite(tau):
                     raise SimulationError(
-                        f"controller {controller.name!r} returned tau={tau_held!r} "
-                        f"at t = {t:.3f} s: expected 9 finite values"
+                        f"controller {controller.name!r} returned tau={tau!r} "
+                        f"at t = {t:.3f} s: expected {NV_PERSON} finite values"
                     )
                 first_acceleration: NDArray[np.float64] | None
-                if kernel is None:
-                    q_full, v_full, a_deck = full_state(t, q, v)
-                    dyn = forward_dynamics_full(rmp, q_full, v_full, a_deck, applied(t))
-                    first_acceleration, wrench = dyn.acceleration, dyn.wrench_deck_on_foot
-                    q_deck = q_full[:NQ_DECK]
-                else:
-                    first_acceleration, wrench = kernel.dynamics(i_tick, q, v, tau_held)
-                    q_deck = sampler.q[i_tick]
+                first_acceleration, wrench, q_deck = route.dynamics(k, t, q, v, tau)
                 cop = centre_of_pressure(wrench)
-                rows.append(
-                    np.concatenate(
-                        [
-                            [t],
-                            q,
-                            v,
-                            com.position_com_in_foot,
-                            com.velocity_com_in_foot,
-                            icp,
-                            cop,
-                            wrench,
-                            tau_held,
-                            q_deck,
-                        ]
-                    )
+                recorder.record(
+                    command.strategy,
+                    command.info,
+                    time_s=(t,),
+                    q_person=q,
+                    v_person=v,
+                    position_com_in_foot=com.position_com_in_foot,
+                    velocity_com_in_foot=com.velocity_com_in_foot,
+                    capture_point_in_foot=icp,
+                    cop_in_foot=cop,
+                    wrench_deck_on_foot=wrench,
+                    tau=tau,
+                    q_deck=q_deck,
                 )
-                strategies.append(command.strategy)
-                infos.append(command.info)
                 if detector is not None:
                     new_events, must_reset = detector.update(
                         StepInfo(
@@ -331,32 +247,28 @@ def simulate(
                             icp,
                             com.position_com_in_foot,
                             cop,
-                            float(wrench[2]),
+                            float(wrench[FORCE_Z]),
                         )
                     )
                     events.extend(new_events)
                     if must_reset:
-                        q, v = q_upright.copy(), np.zeros(9)
+                        q, v = q_upright.copy(), np.zeros(NV_PERSON)
                         controller.reset()
                         first_acceleration = None
                 if k == n_ticks:
                     break
-                if kernel is None:
-                    q, v = advance(rmp, accel, t, q, v, period, first_acceleration)
-                else:
-                    q, v = kernel.rk4(i_tick, n_sub, h_sub, q, v, tau_held, first_acceleration)
-                if not math.isfinite(sum(q.tolist()) + sum(v.tolist())):
+                q, v = route.advance(k, t, q, v, tau, first_acceleration)
+                if not _all_finite(q, v):
                     raise SimulationError(
                         f"the state became non-finite at t = {t + period:.3f} s; "
                         "try a smaller integrator step"
                     )
-                if progress is not None and (k + 1) % 100 == 0:
-                    progress(100)
+                if progress is not None and (k + 1) % PROGRESS_EVERY == 0:
+                    progress(PROGRESS_EVERY)
     finally:
-        if kernel is not None:
-            kernel.clear_deck()
+        route.clear()
     if progress is not None:
-        progress(n_ticks % 100)
+        progress(n_ticks % PROGRESS_EVERY)
     metadata = {
         "model": model_name,
         "parameters": rmp.parameters.to_dict(),
@@ -368,11 +280,7 @@ def simulate(
         "duration_s": n_ticks * period,
         "requested_duration_s": duration_s,
     }
-    return Trial(
-        timeseries_frame(np.vstack(rows), strategies, infos),
-        events_frame(events, model_name),
-        metadata,
-    )
+    return Trial(recorder.take(), events_frame(events, model_name), metadata)
 
 
 __all__ = ["DYNAMICS_ROUTES", "SimulationSettings", "simulate"]

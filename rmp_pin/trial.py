@@ -1,27 +1,6 @@
 """A simulated trial: time series, events and metadata; saved and loaded as files.
 
-Time-series schema (one row per control instant; all float64 except ``strategy``):
-
-* ``time_s`` [s];
-* ``q_ankle_roll_rad``, ``q_ankle_pitch_rad``, ``q_leg_m``, ``q_hip_qx``, ``q_hip_qy``,
-  ``q_hip_qz``, ``q_hip_qw`` (trunk relative to the leg), ``q_mass_x_m``, ``q_mass_y_m``,
-  ``q_mass_z_m`` — the person's configuration (:mod:`rmp_pin.person.model`);
-* ``v_ankle_roll_radps``, ``v_ankle_pitch_radps``, ``v_leg_mps``, ``v_hip_x_radps``,
-  ``v_hip_y_radps``, ``v_hip_z_radps``, ``v_mass_x_mps``, ``v_mass_y_mps``,
-  ``v_mass_z_mps``;
-* ``com_x_m``, ``com_y_m``, ``com_z_m``, ``com_vx_mps``, ``com_vy_mps``, ``com_vz_mps`` —
-  COM relative to the foot frame;
-* ``icp_x_m``, ``icp_y_m``, ``cop_x_m``, ``cop_y_m`` — foot frame, on the sole plane;
-* ``force_x_n``, ``force_y_n``, ``force_z_n``, ``torque_x_nm``, ``torque_y_nm``,
-  ``torque_z_nm`` — the deck's wrench on the foot, foot frame, about the foot origin;
-* ``tau_ankle_roll_nm``, ``tau_ankle_pitch_nm``, ``tau_leg_n``, ``tau_hip_x_nm``,
-  ``tau_hip_y_nm``, ``tau_hip_z_nm``, ``tau_mass_x_n``, ``tau_mass_y_n``, ``tau_mass_z_n``;
-* ``deck_x_m``, ``deck_y_m``, ``deck_z_m``, ``deck_qx``, ``deck_qy``, ``deck_qz``,
-  ``deck_qw`` — the foot frame's pose in the world;
-* ``strategy`` — "hold", "ankle" or "ankle_hip";
-* optional ``info_<key>`` columns, one per key of the controllers' ``Command.info``
-  (diagnostics such as the desired COP, or the QP's solve status and whether its COP
-  constraint is active): float64, or string for text values.
+The tables' columns: :mod:`rmp_pin.schema` (time series and events).
 
 Files in a trial folder: ``timeseries.parquet`` (or ``.csv``), ``events.csv``,
 ``metadata.json``. A new folder appears whole (one rename); over an existing one each file
@@ -44,105 +23,17 @@ from numpy.typing import NDArray
 from rmp_pin.atomic import atomic_path
 from rmp_pin.controller import STRATEGIES
 from rmp_pin.exceptions import InputDataError, ParameterError
-from rmp_pin.mii import EVENT_COLUMNS, EVENT_KINDS
-
-Q_COLUMNS = (
-    "q_ankle_roll_rad",
-    "q_ankle_pitch_rad",
-    "q_leg_m",
-    "q_hip_qx",
-    "q_hip_qy",
-    "q_hip_qz",
-    "q_hip_qw",
-    "q_mass_x_m",
-    "q_mass_y_m",
-    "q_mass_z_m",
+from rmp_pin.schema import (
+    EVENT_COLUMNS,
+    EVENT_KINDS,
+    INFO_PREFIX,
+    MAY_BE_NAN,
+    Q_COLUMNS,
+    STRATEGY_COLUMN,
+    TAU_COLUMNS,
+    TIMESERIES_COLUMNS,
+    V_COLUMNS,
 )
-V_COLUMNS = (
-    "v_ankle_roll_radps",
-    "v_ankle_pitch_radps",
-    "v_leg_mps",
-    "v_hip_x_radps",
-    "v_hip_y_radps",
-    "v_hip_z_radps",
-    "v_mass_x_mps",
-    "v_mass_y_mps",
-    "v_mass_z_mps",
-)
-TAU_COLUMNS = (
-    "tau_ankle_roll_nm",
-    "tau_ankle_pitch_nm",
-    "tau_leg_n",
-    "tau_hip_x_nm",
-    "tau_hip_y_nm",
-    "tau_hip_z_nm",
-    "tau_mass_x_n",
-    "tau_mass_y_n",
-    "tau_mass_z_n",
-)
-TIMESERIES_COLUMNS: tuple[str, ...] = (
-    "time_s",
-    *Q_COLUMNS,
-    *V_COLUMNS,
-    "com_x_m",
-    "com_y_m",
-    "com_z_m",
-    "com_vx_mps",
-    "com_vy_mps",
-    "com_vz_mps",
-    "icp_x_m",
-    "icp_y_m",
-    "cop_x_m",
-    "cop_y_m",
-    "force_x_n",
-    "force_y_n",
-    "force_z_n",
-    "torque_x_nm",
-    "torque_y_nm",
-    "torque_z_nm",
-    *TAU_COLUMNS,
-    "deck_x_m",
-    "deck_y_m",
-    "deck_z_m",
-    "deck_qx",
-    "deck_qy",
-    "deck_qz",
-    "deck_qw",
-)
-FILES = ("timeseries", "events.csv", "metadata.json")
-
-
-INFO_PREFIX = "info_"
-"""Prefix of the optional columns that record each command's ``info`` (one per key)."""
-
-
-def timeseries_frame(
-    rows: NDArray[np.float64],
-    strategies: list[str],
-    infos: list[dict[str, float | str]] | None = None,
-) -> pd.DataFrame:
-    """Build the time-series DataFrame from the loop's numeric rows and strategies.
-
-    Each key of the commands' ``info`` dictionaries becomes a column ``info_<key>``
-    (float, or string when its values are strings; missing entries are NaN / empty).
-    """
-    frame = pd.DataFrame(rows, columns=list(TIMESERIES_COLUMNS))
-    frame["strategy"] = pd.Series(strategies, dtype="string")
-    if infos:
-        keys = sorted({key for info in infos for key in info})
-        for key in keys:
-            values = [info.get(key) for info in infos]
-            if any(isinstance(value, str) for value in values):
-                column = pd.Series(
-                    ["" if value is None else str(value) for value in values], dtype="string"
-                )
-            else:
-                column = pd.Series(
-                    [np.nan if value is None else float(value) for value in values],
-                    dtype="float64",
-                )
-            frame[INFO_PREFIX + key] = column
-    return frame
 
 
 def _version() -> str:
@@ -157,7 +48,7 @@ class Trial:
 
     Attributes:
         timeseries: Per-control-instant table (schema in the module docstring).
-        events: Events table (:data:`rmp_pin.mii.EVENT_COLUMNS`).
+        events: Events table (:data:`rmp_pin.schema.EVENT_COLUMNS`).
         metadata: Parameters, gains, deck source, settings, rmp-pin version.
     """
 
@@ -275,8 +166,7 @@ class Trial:
         return cls(ts, events, metadata)
 
 
-#: Time-series columns that are NaN by design: the COP when the foot is unloaded.
-_MAY_BE_NAN = frozenset({"cop_x_m", "cop_y_m"})
+_MAY_BE_NAN = MAY_BE_NAN
 
 
 def _check_numeric(
@@ -322,3 +212,14 @@ def _json_default(value: object) -> object:
     if isinstance(value, Path):
         return str(value)
     raise TypeError(f"not JSON-serialisable: {type(value).__name__}")
+
+
+__all__ = [
+    "INFO_PREFIX",
+    "Q_COLUMNS",
+    "STRATEGY_COLUMN",
+    "TAU_COLUMNS",
+    "TIMESERIES_COLUMNS",
+    "V_COLUMNS",
+    "Trial",
+]

@@ -60,7 +60,7 @@ Events
 ------
 One MII per up-crossing of a threshold (no dead time). Tipping and sliding are counted
 separately; a motion that does both gives two events. They use the schema
-:data:`rmp_pin.mii.EVENT_COLUMNS` so that they score and plot like the other models:
+:data:`rmp_pin.schema.EVENT_COLUMNS` so that they score and plot like the other models:
 ``kind`` is ``"mii"``, ``edge`` the edge tipped over or the direction of sliding (the
 larger deck-plane component of ``f``: ``"toe"``/``"heel"`` for ±x, ``"left"``/``"right"``
 for ±y); ``icp_x_m``, ``icp_y_m`` are NaN (a rigid block has no capture point);
@@ -223,7 +223,7 @@ class GrahamBlock:
                 simulation's control period).
 
         Returns:
-            The events, columns :data:`rmp_pin.mii.EVENT_COLUMNS` then ``cause``, in time
+            The events, columns :data:`rmp_pin.schema.EVENT_COLUMNS` then ``cause``, in time
             order.
         """
         if not (duration_s > 0.0 and math.isfinite(duration_s)):

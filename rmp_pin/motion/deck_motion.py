@@ -30,7 +30,7 @@ import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
 from rmp_pin.exceptions import ParameterError
-from rmp_pin.motion.ship_motion import ShipMotion
+from rmp_pin.motion.ship_motion import ShipDisplacements, ShipMotion, TimeGrid
 
 
 @dataclass(frozen=True)
@@ -229,7 +229,19 @@ class DeckMotion:
         ``p̈ = p̈_ship + ω̇ × R r + ω × (ω × R r)`` (world components, ``r`` the deck point
         in ship coordinates), then expressed in the foot frame.
         """
-        disp = self.ship_motion.displacements(time_s)
+        return self._carried(self.ship_motion.displacements(time_s))
+
+    def sample_grid(self, grid: TimeGrid, start: int, stop: int) -> DeckTrajectory:
+        """:meth:`sample` at times ``start … stop − 1`` of ``grid``, row for row the same.
+
+        Whatever the span, each row equals that of ``sample(grid.times())``
+        (:meth:`~rmp_pin.motion.ship_motion.ShipMotion.displacements_on_grid`): the
+        simulator samples a long trial span by span.
+        """
+        return self._carried(self.ship_motion.displacements_on_grid(grid, start, stop))
+
+    def _carried(self, disp: ShipDisplacements) -> DeckTrajectory:
+        """The foot frame's trajectory from the ship's displacements (see :meth:`sample`)."""
         angles = disp.position[:, 3:]
         rot_ship = euler_zyx_to_rotation(angles[:, 0], angles[:, 1], angles[:, 2])
         omega_b, omega_dot_b = euler_zyx_body_rates(

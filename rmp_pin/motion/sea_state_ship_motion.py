@@ -50,7 +50,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from rmp_pin.exceptions import ParameterError
-from rmp_pin.motion.ship_motion import ShipDisplacements, ShipMotion, _as_times
+from rmp_pin.motion.ship_motion import ShipDisplacements, ShipMotion, TimeGrid, _as_times
 from rmp_pin.seakeeping.hull_parameters import HullParameters
 from rmp_pin.seakeeping.sea_state import SeaState
 from rmp_pin.seakeeping.ship_response import ShipResponse, encounter_frequency
@@ -104,28 +104,52 @@ def sum_of_sinusoids(
         Shape (n, p).
     """
     n = time_s.shape[0]
-    out = np.empty((n, coefficients.shape[1]))
     if n > 2 * _UNIFORM_BLOCK:
-        step = (time_s[-1] - time_s[0]) / (n - 1)
-        tolerance = 1e-12 * max(1.0, abs(float(time_s[-1])), abs(float(time_s[0])))
-        if step > 0.0 and np.all(np.abs(np.diff(time_s) - step) <= tolerance):
-            c_re, c_im = coefficients.real, coefficients.imag
-            table = np.exp(1j * np.outer(np.arange(_UNIFORM_BLOCK) * step, omega_rad_s))
-            t_re, t_im = table.real, table.imag
-            for start in range(0, n, _UNIFORM_BLOCK):
-                count = min(_UNIFORM_BLOCK, n - start)
-                base = np.exp(1j * omega_rad_s * time_s[start])
-                b_re, b_im = base.real, base.imag
-                e_re = t_re[:count] * b_re - t_im[:count] * b_im
-                e_im = t_re[:count] * b_im + t_im[:count] * b_re
-                out[start : start + count] = e_re @ c_re - e_im @ c_im
-            return out
+        step = _uniform_step(float(time_s[0]), float(time_s[-1]), n, time_s)
+        if step is not None:
+            return _sum_on_uniform_grid(time_s, step, omega_rad_s, coefficients)
+    out = np.empty((n, coefficients.shape[1]))
     m = omega_rad_s.shape[0]
     stacked = np.vstack([coefficients.real, -coefficients.imag])  # (2m, p)
     step_n = max(1, _CHUNK_ELEMENTS // max(m, 1))
     for start in range(0, n, step_n):
         phase = np.outer(time_s[start : start + step_n], omega_rad_s)
         out[start : start + step_n] = np.hstack([np.cos(phase), np.sin(phase)]) @ stacked
+    return out
+
+
+def _uniform_step(first: float, last: float, n: int, span: NDArray[np.float64]) -> float | None:
+    """The step of the grid of ``n`` times from ``first`` to ``last`` [s].
+
+    ``None`` unless every spacing of ``span`` (times of that grid) is that step within
+    ``1e-12`` relative to the grid's largest time.
+    """
+    step = (last - first) / (n - 1)
+    tolerance = 1e-12 * max(1.0, abs(last), abs(first))
+    if step > 0.0 and np.all(np.abs(np.diff(span) - step) <= tolerance):
+        return float(step)
+    return None
+
+
+def _sum_on_uniform_grid(
+    time_s: NDArray[np.float64],
+    step: float,
+    omega_rad_s: NDArray[np.float64],
+    coefficients: NDArray[np.complex128],
+) -> NDArray[np.float64]:
+    """:func:`sum_of_sinusoids` on times ``time_s`` spaced by ``step``, block by block."""
+    n = time_s.shape[0]
+    out = np.empty((n, coefficients.shape[1]))
+    c_re, c_im = coefficients.real, coefficients.imag
+    table = np.exp(1j * np.outer(np.arange(_UNIFORM_BLOCK) * step, omega_rad_s))
+    t_re, t_im = table.real, table.imag
+    for start in range(0, n, _UNIFORM_BLOCK):
+        count = min(_UNIFORM_BLOCK, n - start)
+        base = np.exp(1j * omega_rad_s * time_s[start])
+        b_re, b_im = base.real, base.imag
+        e_re = t_re[:count] * b_re - t_im[:count] * b_im
+        e_im = t_re[:count] * b_im + t_im[:count] * b_re
+        out[start : start + count] = e_re @ c_re - e_im @ c_im
     return out
 
 
@@ -272,6 +296,29 @@ class SeaStateShipMotion(ShipMotion):
         """
         t = _as_times(time_s)
         values = sum_of_sinusoids(t, self._encounter_folded, self._coefficients)
+        return ShipDisplacements(t, values[:, :6], values[:, 6:12], values[:, 12:])
+
+    def displacements_on_grid(self, grid: TimeGrid, start: int, stop: int) -> ShipDisplacements:
+        """:meth:`displacements` at times ``start … stop − 1`` of ``grid``, row for row.
+
+        On a grid of more than ``2 ·`` :data:`_UNIFORM_BLOCK` times the sums run in blocks
+        of :data:`_UNIFORM_BLOCK` counted from the grid's first time, with the whole grid's
+        step: a span is evaluated over the whole blocks it touches.
+        """
+        if grid.count <= 2 * _UNIFORM_BLOCK:
+            return self.displacements(grid.times(start, stop))
+        # Whole blocks: a matrix product's rows depend on its row count, in the last bit.
+        aligned = start - start % _UNIFORM_BLOCK
+        end = min(-(-stop // _UNIFORM_BLOCK) * _UNIFORM_BLOCK, grid.count)
+        t = grid.times(aligned, end)
+        first, last = float(grid.times(0, 1)[0]), float(grid.times(grid.count - 1)[0])
+        step = _uniform_step(first, last, grid.count, grid.times(max(aligned - 1, 0), end))
+        if step is None:  # not reached on a grid t0 + i·spacing of realistic times
+            values = sum_of_sinusoids(t, self._encounter_folded, self._coefficients)
+        else:
+            values = _sum_on_uniform_grid(t, step, self._encounter_folded, self._coefficients)
+        rows = slice(start - aligned, stop - aligned)
+        values, t = values[rows], t[rows]
         return ShipDisplacements(t, values[:, :6], values[:, 6:12], values[:, 12:])
 
     def wave_elevation(self, time_s: ArrayLike) -> NDArray[np.float64]:

@@ -62,6 +62,26 @@ class ShipDisplacements:
                 raise ParameterError(name, shape, f"shape ({n}, 6)", "ShipDisplacements")
 
 
+@dataclass(frozen=True)
+class TimeGrid:
+    """The uniform times ``t0_s + i·spacing_s``, ``i = 0 … count − 1`` (a trial's stage times).
+
+    Attributes:
+        t0_s: First time [s].
+        spacing_s: Spacing [s].
+        count: Number of times.
+    """
+
+    t0_s: float
+    spacing_s: float
+    count: int
+
+    def times(self, start: int = 0, stop: int | None = None) -> NDArray[np.float64]:
+        """Times ``start … stop − 1`` of the grid [s] (the same values, whatever the span)."""
+        stop = self.count if stop is None else stop
+        return np.asarray(self.t0_s + self.spacing_s * np.arange(start, stop), dtype=np.float64)
+
+
 class ShipMotion(abc.ABC):
     """Source of ship displacements over time (abstract)."""
 
@@ -72,6 +92,15 @@ class ShipMotion(abc.ABC):
         Args:
             time_s: Times [s], scalar or shape (n,).
         """
+
+    def displacements_on_grid(self, grid: TimeGrid, start: int, stop: int) -> ShipDisplacements:
+        """:meth:`displacements` at times ``start … stop − 1`` of ``grid``.
+
+        Each row equals that of ``displacements(grid.times())``, whatever the span: a trial
+        sampled span by span equals one sampled at once. Evaluated pointwise here; a motion
+        whose evaluation depends on the whole array overrides it.
+        """
+        return self.displacements(grid.times(start, stop))
 
     @property
     def duration_s(self) -> float:

@@ -50,21 +50,13 @@ from rmp_pin.exceptions import InputDataError, ParameterError
 from rmp_pin.person.model import NQ_DECK, RmpModel
 from rmp_pin.person.parameters import RmpParameters
 from rmp_pin.person.urdf import generate_urdf
-from rmp_pin.trial import Q_COLUMNS, Trial
+from rmp_pin.schema import DECK_POSE_COLUMNS, Q_COLUMNS
+from rmp_pin.trial import Trial
 from validation.render.frame_span import FrameSpan
 from validation.render.scene_camera import SceneCamera
 
 ROOT = "/rmp"
 DECK = "/rmp/deck"
-DECK_POSE_COLUMNS = (
-    "deck_x_m",
-    "deck_y_m",
-    "deck_z_m",
-    "deck_qx",
-    "deck_qy",
-    "deck_qz",
-    "deck_qw",
-)
 
 #: Height of the COP and ICP markers above the sole plane, so they show on the plate [m].
 _COP_LIFT_M = 0.003

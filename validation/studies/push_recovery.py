@@ -40,8 +40,9 @@ from rmp_pin.motion.deck_motion import DeckMotion
 from rmp_pin.motion.ship_motion import still_ship
 from rmp_pin.person.model import Q_LEG, V_ANKLE, V_HIP, RmpModel
 from rmp_pin.person.parameters import RmpParameters
+from rmp_pin.schema import Q_COLUMNS
 from rmp_pin.simulation import SimulationSettings
-from rmp_pin.trial import Q_COLUMNS, Trial
+from rmp_pin.trial import Trial
 from validation.studies.trials import run_setup
 
 #: Push directions, unit vectors in the foot frame (x forward, y left).

@@ -68,8 +68,8 @@ from threadpoolctl import threadpool_limits
 
 from rmp_pin.atomic import atomic_path
 from rmp_pin.exceptions import ParameterError, SimulationError
-from rmp_pin.mii import EVENT_KINDS
 from rmp_pin.motion.deck_motion import DeckMotion
+from rmp_pin.schema import EVENT_KINDS
 from validation.studies.workers import one_blas_thread
 
 _LOG = logging.getLogger(__name__)
@@ -216,7 +216,7 @@ def sea_deck_motion(task: SweepTask) -> DeckMotion:
 
 
 def task_events(task: SweepTask) -> pd.DataFrame:
-    """The events of one task (schema :data:`rmp_pin.mii.EVENT_COLUMNS`)."""
+    """The events of one task (schema :data:`rmp_pin.schema.EVENT_COLUMNS`)."""
     deck = sea_deck_motion(task)
     if task.model == GRAHAM:
         from rmp_pin.graham.graham_block import GrahamBlock

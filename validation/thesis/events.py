@@ -13,7 +13,7 @@ column is read as one run only when the caller names that run (``run_id=``, or
 ``--run-id`` on the command line): a file of one simulation then scores as that
 run.
 
-The result always has the columns :data:`EVENT_COLUMNS`: ``run_id`` (str),
+The result always has the columns :data:`PREDICTED_MII_COLUMNS`: ``run_id`` (str),
 ``model`` (str, :data:`DEFAULT_MODEL` when the table has no ``model`` column)
 ``time_s`` (float, >= 0) and ``source_row`` (int, the zero-based row of the
 table it was read from, for error messages).
@@ -27,14 +27,13 @@ from pathlib import Path
 import pandas as pd
 
 from rmp_pin.exceptions import InputDataError
+from rmp_pin.schema import EVENT_KINDS
 
 from .tables import float_column, read_table, require_columns, text_column
 
-EVENT_COLUMNS = ("run_id", "model", "time_s", "source_row")
+PREDICTED_MII_COLUMNS = ("run_id", "model", "time_s", "source_row")
 
-#: Kinds of simulator events (as :data:`rmp_pin.mii.EVENT_KINDS`, not imported to keep
-#: Pinocchio out of ``rmp-pin score``); only :data:`MII_KIND` rows are MIIs.
-EVENT_KINDS = ("mii", "fall", "reset")
+#: Only rows of this kind (of :data:`rmp_pin.schema.EVENT_KINDS`) are MIIs.
 MII_KIND = "mii"
 
 #: Model name given to MIIs of a table without a ``model`` column.
@@ -46,7 +45,7 @@ def read_mii_events(
     run_id: str | None = None,
     source: str | None = None,
 ) -> pd.DataFrame:
-    """Return the MIIs of an event table with the columns :data:`EVENT_COLUMNS`.
+    """Return the MIIs of an event table with the columns :data:`PREDICTED_MII_COLUMNS`.
 
     Args:
         events: A DataFrame, or the path of a CSV or Parquet file.

@@ -42,7 +42,8 @@ ROUNDING_SLACK_S = 1e-9
 COUNT_COLUMNS = ("ident", "pred", "cor", "fn", "fp")
 RATIO_COLUMNS = ("pct_cor", "pct_fp", "pct_fn")
 SCORE_COLUMNS = COUNT_COLUMNS + RATIO_COLUMNS
-EVENT_COLUMNS = ("run_id", "time_s")
+#: Columns a table of MII times needs to be scored, observed or predicted.
+MII_TIME_COLUMNS = ("run_id", "time_s")
 
 
 def check_window(window_s: float) -> float:
@@ -58,7 +59,7 @@ def check_window(window_s: float) -> float:
 
 
 def _times_by_run(events: pd.DataFrame, source: str) -> dict[str, np.ndarray]:
-    require_columns(events, EVENT_COLUMNS, source)
+    require_columns(events, MII_TIME_COLUMNS, source)
     times = float_column(events, "time_s", source)
     run_ids = events["run_id"].astype(str).to_numpy()
     grouped: dict[str, np.ndarray] = {}

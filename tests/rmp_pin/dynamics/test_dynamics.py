@@ -38,8 +38,8 @@ from rmp_pin.person.model import (
 )
 from rmp_pin.person.parameters import RmpParameters
 from rmp_pin.person.urdf import MASS_PAIRS
+from rmp_pin.schema import Q_COLUMNS, V_COLUMNS
 from rmp_pin.simulation import SimulationSettings, simulate
-from rmp_pin.trial import Q_COLUMNS, V_COLUMNS
 
 Torque = Callable[[NDArray[np.float64], NDArray[np.float64]], NDArray[np.float64]]
 
