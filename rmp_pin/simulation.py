@@ -27,6 +27,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
+import pandas as pd
 from numpy.typing import NDArray
 from threadpoolctl import threadpool_limits
 
@@ -47,12 +48,16 @@ from rmp_pin.motion.deck_sampler import DeckSampler
 from rmp_pin.person.model import NV_PERSON, RmpModel
 from rmp_pin.recorder import TimeseriesRecorder
 from rmp_pin.trial import Trial
+from rmp_pin.trial_writer import concatenate
 
 #: Index of the normal force in a wrench ``[force, torque]`` in the foot frame.
 FORCE_Z = 2
 
 #: Control periods between two ``progress`` calls.
 PROGRESS_EVERY = 100
+
+DEFAULT_CHUNK_TICKS = 2**15
+"""Control instants per chunk of a trial (:attr:`SimulationSettings.chunk_ticks`)."""
 
 DYNAMICS_ROUTES = ("compiled", "python")
 """Values of :attr:`SimulationSettings.dynamics`."""
@@ -72,11 +77,17 @@ class SimulationSettings:
             the compiled kernel (:mod:`rmp_pin.dynamics.kernel`; same arithmetic, trials ~1.6×
             faster); otherwise, and with ``"python"``, they run in Python
             (:mod:`rmp_pin.dynamics.deck_dynamics`, :mod:`rmp_pin.dynamics.integrators`).
+        chunk_ticks: Control instants per chunk (default 32 768, 327.68 s at 100 Hz): the
+            deck is sampled and the rows handed on a chunk at a time, so that memory does
+            not grow with the trial. The trial does not depend on it (the deck samples
+            of a chunk equal the whole grid's); a trial written to a folder has one
+            Parquet row group per chunk. Not in :meth:`describe` for that reason.
     """
 
     control_period_s: float = 0.01
     integrator: Integrator = field(default_factory=lambda: Rk4(step_s=0.01))
     dynamics: str = "compiled"
+    chunk_ticks: int = DEFAULT_CHUNK_TICKS
 
     def __post_init__(self) -> None:
         if self.dynamics not in DYNAMICS_ROUTES:
@@ -94,8 +105,15 @@ class SimulationSettings:
                 "SimulationSettings",
             )
 
+        if isinstance(self.chunk_ticks, bool) or not (
+            isinstance(self.chunk_ticks, int) and self.chunk_ticks >= 1
+        ):
+            raise ParameterError(
+                "chunk_ticks", self.chunk_ticks, "an integer >= 1", "SimulationSettings"
+            )
+
     def describe(self) -> dict[str, object]:
-        """JSON-serialisable description."""
+        """JSON-serialisable description (the trial's settings, not ``chunk_ticks``)."""
         return {
             "control_period_s": self.control_period_s,
             "integrator": self.integrator.describe(),
@@ -150,8 +168,13 @@ def simulate(
     initial_state: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
     disturbance: Disturbance | None = None,
     progress: Callable[[int], None] | None = None,
+    sink: Callable[[pd.DataFrame], None] | None = None,
 ) -> Trial:
     """Simulate one trial.
+
+    Memory does not grow with the trial's length when its rows go to a ``sink``: the deck
+    is sampled, and the rows recorded, a chunk of :attr:`SimulationSettings.chunk_ticks`
+    control instants at a time; only the detector's state and the events are kept.
 
     Args:
         deck_motion: The foot frame's motion.
@@ -166,9 +189,13 @@ def simulate(
         disturbance: Optional extra generalised force ``f(t) -> (NV_PERSON,)`` added to the
             command while integrating (pushes, tests); it runs the Python dynamics.
         progress: Called with the number of control periods done since the last call.
+        sink: Called with each chunk of time-series rows, in order (a
+            :class:`~rmp_pin.trial_writer.TrialWriter`, which writes them to a folder);
+            ``None`` keeps them in the returned trial.
 
     Returns:
-        The :class:`~rmp_pin.trial.Trial` (time series, events, metadata).
+        The :class:`~rmp_pin.trial.Trial` (time series, events, metadata); with a ``sink``
+        its time series is empty (the columns of the first chunk, no rows).
     """
     rmp = rmp or RmpModel()
     settings = settings or SimulationSettings()
@@ -203,68 +230,78 @@ def simulate(
     if detector is not None:
         detector.reset()
 
-    recorder = TimeseriesRecorder(n_ticks + 1)
+    chunk_ticks = settings.chunk_ticks
+    recorder = TimeseriesRecorder(min(chunk_ticks, n_ticks + 1))
+    frames: list[pd.DataFrame] = []
+    keep = frames.append if sink is None else sink
     events: list[Event] = []
     try:
-        route.load(0, n_ticks)
         # Every matrix here is tiny (9×9): a multi-threaded BLAS only adds synchronisation
         # (one BLAS thread makes a trial ~1.6× faster on 2 cores).
         with threadpool_limits(limits=1, user_api="blas"):
-            for k in range(n_ticks + 1):
-                t = t0 + k * period
-                observation = route.observe(k, t, q, v)
-                com, icp = observation.com, observation.capture_point_in_foot
-                command: Command = controller.step(observation, period)
-                tau = np.asarray(command.tau, dtype=float)
-                if tau.shape != (NV_PERSON,) or not _all_finite(tau):
-                    raise SimulationError(
-                        f"controller {controller.name!r} returned tau={tau!r} "
-                        f"at t = {t:.3f} s: expected {NV_PERSON} finite values"
-                    )
-                first_acceleration: NDArray[np.float64] | None
-                first_acceleration, wrench, q_deck = route.dynamics(k, t, q, v, tau)
-                cop = centre_of_pressure(wrench)
-                recorder.record(
-                    command.strategy,
-                    command.info,
-                    time_s=(t,),
-                    q_person=q,
-                    v_person=v,
-                    position_com_in_foot=com.position_com_in_foot,
-                    velocity_com_in_foot=com.velocity_com_in_foot,
-                    capture_point_in_foot=icp,
-                    cop_in_foot=cop,
-                    wrench_deck_on_foot=wrench,
-                    tau=tau,
-                    q_deck=q_deck,
-                )
-                if detector is not None:
-                    new_events, must_reset = detector.update(
-                        StepInfo(
-                            t,
-                            q,
-                            command.strategy,
-                            icp,
-                            com.position_com_in_foot,
-                            cop,
-                            float(wrench[FORCE_Z]),
+            for first in range(0, n_ticks + 1, chunk_ticks):
+                stop = min(first + chunk_ticks, n_ticks + 1)
+                # The chunk's last period integrates up to the next chunk's first tick.
+                route.load(first, min(stop, n_ticks))
+                for k in range(first, stop):
+                    t = t0 + k * period
+                    observation = route.observe(k, t, q, v)
+                    com, icp = observation.com, observation.capture_point_in_foot
+                    command: Command = controller.step(observation, period)
+                    tau = np.asarray(command.tau, dtype=float)
+                    if tau.shape != (NV_PERSON,) or not _all_finite(tau):
+                        raise SimulationError(
+                            f"controller {controller.name!r} returned tau={tau!r} "
+                            f"at t = {t:.3f} s: expected {NV_PERSON} finite values"
                         )
+                    first_acceleration: NDArray[np.float64] | None
+                    first_acceleration, wrench, q_deck = route.dynamics(k, t, q, v, tau)
+                    cop = centre_of_pressure(wrench)
+                    recorder.record(
+                        command.strategy,
+                        command.info,
+                        time_s=(t,),
+                        q_person=q,
+                        v_person=v,
+                        position_com_in_foot=com.position_com_in_foot,
+                        velocity_com_in_foot=com.velocity_com_in_foot,
+                        capture_point_in_foot=icp,
+                        cop_in_foot=cop,
+                        wrench_deck_on_foot=wrench,
+                        tau=tau,
+                        q_deck=q_deck,
                     )
-                    events.extend(new_events)
-                    if must_reset:
-                        q, v = q_upright.copy(), np.zeros(NV_PERSON)
-                        controller.reset()
-                        first_acceleration = None
-                if k == n_ticks:
-                    break
-                q, v = route.advance(k, t, q, v, tau, first_acceleration)
-                if not _all_finite(q, v):
-                    raise SimulationError(
-                        f"the state became non-finite at t = {t + period:.3f} s; "
-                        "try a smaller integrator step"
-                    )
-                if progress is not None and (k + 1) % PROGRESS_EVERY == 0:
-                    progress(PROGRESS_EVERY)
+                    if detector is not None:
+                        new_events, must_reset = detector.update(
+                            StepInfo(
+                                t,
+                                q,
+                                command.strategy,
+                                icp,
+                                com.position_com_in_foot,
+                                cop,
+                                float(wrench[FORCE_Z]),
+                            )
+                        )
+                        events.extend(new_events)
+                        if must_reset:
+                            q, v = q_upright.copy(), np.zeros(NV_PERSON)
+                            controller.reset()
+                            first_acceleration = None
+                    if k == n_ticks:
+                        break
+                    q, v = route.advance(k, t, q, v, tau, first_acceleration)
+                    if not _all_finite(q, v):
+                        raise SimulationError(
+                            f"the state became non-finite at t = {t + period:.3f} s; "
+                            "try a smaller integrator step"
+                        )
+                    if progress is not None and (k + 1) % PROGRESS_EVERY == 0:
+                        progress(PROGRESS_EVERY)
+                chunk = recorder.take()
+                keep(chunk)
+                if sink is not None and not frames:
+                    frames.append(chunk.iloc[:0].copy())
     finally:
         route.clear()
     if progress is not None:
@@ -280,7 +317,7 @@ def simulate(
         "duration_s": n_ticks * period,
         "requested_duration_s": duration_s,
     }
-    return Trial(recorder.take(), events_frame(events, model_name), metadata)
+    return Trial(concatenate(frames), events_frame(events, model_name), metadata)
 
 
 __all__ = ["DYNAMICS_ROUTES", "SimulationSettings", "simulate"]

@@ -20,7 +20,6 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
-from rmp_pin.atomic import atomic_path
 from rmp_pin.controller import STRATEGIES
 from rmp_pin.exceptions import InputDataError, ParameterError
 from rmp_pin.schema import (
@@ -34,6 +33,7 @@ from rmp_pin.schema import (
     TIMESERIES_COLUMNS,
     V_COLUMNS,
 )
+from rmp_pin.trial_writer import FORMATS, TimeseriesStats, TrialWriter, trial_summary
 
 
 def _version() -> str:
@@ -66,18 +66,7 @@ class Trial:
 
     def summary(self) -> dict[str, Any]:
         """Headline figures: duration, MII count and times, falls, strategy shares."""
-        ts = self.timeseries
-        counts = self.events["kind"].value_counts()
-        return {
-            "model": self.metadata.get("model", ""),
-            "duration_s": float(ts["time_s"].iloc[-1] - ts["time_s"].iloc[0]),
-            "mii_count": int(counts.get("mii", 0)),
-            "mii_times_s": [round(float(t), 3) for t in self.mii_times_s],
-            "falls": int(counts.get("fall", 0)),
-            "max_abs_cop_x_m": float(np.nanmax(np.abs(ts["cop_x_m"]))),
-            "max_abs_cop_y_m": float(np.nanmax(np.abs(ts["cop_y_m"]))),
-            "ankle_hip_share": float((ts["strategy"] == "ankle_hip").mean()),
-        }
+        return trial_summary(TimeseriesStats.of(self.timeseries), self.events, self.metadata)
 
     def save(self, folder: str | os.PathLike[str], *, format: str = "parquet") -> Path:
         """Write the trial to ``folder`` (created; existing trial files replaced).
@@ -86,25 +75,12 @@ class Trial:
             folder: Output folder.
             format: "parquet" or "csv" for the time series.
         """
-        if format not in ("parquet", "csv"):
+        if format not in FORMATS:
             raise ParameterError("format", format, '"parquet" or "csv"', "Trial.save")
-        target = Path(folder)
-        with atomic_path(target) as tmp:
-            tmp.mkdir(parents=True)
-            if format == "parquet":
-                self.timeseries.to_parquet(tmp / "timeseries.parquet", index=False)
-            else:
-                self.timeseries.to_csv(tmp / "timeseries.csv", index=False)
-            self.events.to_csv(tmp / "events.csv", index=False)
-            (tmp / "metadata.json").write_text(
-                json.dumps(self.metadata, indent=2, sort_keys=True, default=_json_default),
-                encoding="utf-8",
-            )
-        if format == "parquet":
-            (target / "timeseries.csv").unlink(missing_ok=True)
-        else:
-            (target / "timeseries.parquet").unlink(missing_ok=True)
-        return target
+        with TrialWriter(folder, format=format) as writer:
+            writer.write_timeseries(self.timeseries)
+            writer.finish(self.events, self.metadata)
+        return writer.folder
 
     @classmethod
     def load(cls, folder: str | os.PathLike[str]) -> Trial:
@@ -202,16 +178,6 @@ def _check_allowed(frame: pd.DataFrame, column: str, allowed: Sequence[str], sou
             row=row,
             column=column,
         )
-
-
-def _json_default(value: object) -> object:
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, (np.floating, np.integer)):
-        return value.item()
-    if isinstance(value, Path):
-        return str(value)
-    raise TypeError(f"not JSON-serialisable: {type(value).__name__}")
 
 
 __all__ = [

@@ -11,6 +11,7 @@ from tqdm import tqdm
 from controllers.registry import make_setup
 from rmp_pin.atomic import check_writable
 from rmp_pin.exceptions import ParameterError
+from rmp_pin.trial_writer import TrialWriter
 from validation.cli.deck_options import add_deck_arguments, deck_motion_from_args
 from validation.studies.trials import DEFAULT_DURATION_S, default_duration_s, run_trial
 
@@ -75,21 +76,27 @@ def run(args: argparse.Namespace) -> int:
     deck = deck_motion_from_args(args, duration_s=args.duration or DEFAULT_DURATION_S)
     duration = args.duration or default_duration_s(deck.ship_motion)
     ticks = round(duration / 0.01)
-    with tqdm(
-        total=ticks,
-        unit="step",
-        desc=f"{args.model}/{args.controller}",
-        disable=args.no_progress or duration < 20,
-        leave=False,
-    ) as bar:
+    # The time series goes to the folder as it is simulated (memory does not grow with the
+    # trial); the folder appears only once the trial is whole.
+    with (
+        TrialWriter(out, format=args.format) as writer,
+        tqdm(
+            total=ticks,
+            unit="step",
+            desc=f"{args.model}/{args.controller}",
+            disable=args.no_progress or duration < 20,
+            leave=False,
+        ) as bar,
+    ):
         trial = run_trial(
             deck,
             model=args.model,
             controller=args.controller,
             duration_s=duration,
             progress=bar.update,
+            sink=writer,
         )
-    trial.metadata["motion_file"] = str(args.motion) if args.motion else None
-    trial.save(out, format=args.format)
-    print(format_summary(trial.summary(), out))
+        trial.metadata["motion_file"] = str(args.motion) if args.motion else None
+        writer.finish(trial.events, trial.metadata)
+    print(format_summary(writer.summary(trial.events, trial.metadata), out))
     return 0

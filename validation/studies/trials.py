@@ -16,6 +16,7 @@ import math
 from collections.abc import Callable
 
 import numpy as np
+import pandas as pd
 from numpy.typing import NDArray
 
 from controllers.registry import Setup, make_setup
@@ -47,6 +48,7 @@ def run_setup(
     with_detector: bool = True,
     initial_state: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
     progress: Callable[[int], None] | None = None,
+    sink: Callable[[pd.DataFrame], None] | None = None,
 ) -> Trial:
     """Simulate a set-up (:func:`controllers.registry.make_setup`) on a deck.
 
@@ -62,6 +64,7 @@ def run_setup(
         with_detector: ``False`` to record no MIIs and never reset.
         initial_state: ``(q_person, v_person)``; default upright at rest.
         progress: Called with the number of control periods done since the last call.
+        sink: Where the time series goes chunk by chunk (:func:`rmp_pin.simulation.simulate`).
     """
     if duration_s is None:
         duration_s = default_duration_s(deck_motion.ship_motion)
@@ -75,6 +78,7 @@ def run_setup(
         model_name=setup.model,
         initial_state=initial_state,
         progress=progress,
+        sink=sink,
     )
 
 
@@ -87,6 +91,7 @@ def run_trial(
     parameters: RmpParameters | None = None,
     settings: SimulationSettings | None = None,
     progress: Callable[[int], None] | None = None,
+    sink: Callable[[pd.DataFrame], None] | None = None,
 ) -> Trial:
     """Simulate ``model`` ("rmp", "ip") with ``controller`` ("vmc", "qp", "pd") on a deck.
 
@@ -100,10 +105,18 @@ def run_trial(
         parameters: Base person parameters (thesis §4.4 by default).
         settings: Control period and integrator.
         progress: Called with the number of control periods done since the last call.
+        sink: Where the time series goes chunk by chunk, e.g. a
+            :class:`~rmp_pin.trial_writer.TrialWriter` (then the trial's time series is
+            empty); ``None`` keeps it in the trial.
     """
     setup = make_setup(model, controller, parameters)
     trial = run_setup(
-        setup, deck_motion, duration_s=duration_s, settings=settings, progress=progress
+        setup,
+        deck_motion,
+        duration_s=duration_s,
+        settings=settings,
+        progress=progress,
+        sink=sink,
     )
     trial.metadata["controller_name"] = controller
     return trial
