@@ -233,7 +233,6 @@ def simulate(
     chunk_ticks = settings.chunk_ticks
     recorder = TimeseriesRecorder(min(chunk_ticks, n_ticks + 1))
     frames: list[pd.DataFrame] = []
-    keep = frames.append if sink is None else sink
     events: list[Event] = []
     try:
         # Every matrix here is tiny (9×9): a multi-threaded BLAS only adds synchronisation
@@ -299,9 +298,13 @@ def simulate(
                     if progress is not None and (k + 1) % PROGRESS_EVERY == 0:
                         progress(PROGRESS_EVERY)
                 chunk = recorder.take()
-                keep(chunk)
-                if sink is not None and not frames:
-                    frames.append(chunk.iloc[:0].copy())
+                if sink is None:
+                    frames.append(chunk)
+                else:
+                    sink(chunk)
+                    if not frames:  # the returned trial's columns, no rows
+                        frames.append(chunk.iloc[:0].copy())
+                del chunk  # not alive while the next chunk is recorded
     finally:
         route.clear()
     if progress is not None:

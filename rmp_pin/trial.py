@@ -3,8 +3,11 @@
 The tables' columns: :mod:`rmp_pin.schema` (time series and events).
 
 Files in a trial folder: ``timeseries.parquet`` (or ``.csv``), ``events.csv``,
-``metadata.json``. A new folder appears whole (one rename); over an existing one each file
-is replaced whole (:func:`rmp_pin.atomic.atomic_path`).
+``metadata.json``, written by :class:`rmp_pin.trial_writer.TrialWriter` — by :meth:`Trial.save`
+at once, or chunk by chunk as :func:`rmp_pin.simulation.simulate` runs (the same bytes for
+a trial of up to one chunk; a longer one has a Parquet row group per chunk, the same table
+read back). A new folder appears whole (one rename); over an existing one each file is
+replaced whole (:func:`rmp_pin.atomic.atomic_path`).
 """
 
 from __future__ import annotations

@@ -188,6 +188,7 @@ class CompiledDynamicsRoute(DynamicsRoute):
 
     def load(self, first_tick: int, last_tick: int) -> None:
         """Sample the span and hand it to the kernel (whose sample indices are the span's)."""
+        self.kernel.clear_deck()
         super().load(first_tick, last_tick)
         self.kernel.set_deck(self.sampler.q, self.sampler.v, self.sampler.a)
 

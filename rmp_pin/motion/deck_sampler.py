@@ -66,6 +66,7 @@ class DeckSampler:
         sweep, the demo) by ~45 % (2 workers on 2 cores: 1.5× instead of 2.0×).
         """
         start, stop = self.stride * first_tick, self.stride * last_tick + 1
+        self.clear()  # the previous span's samples are not alive beside the new ones
         with threadpool_limits(limits=1, user_api="blas"):
             trajectory = self.deck_motion.sample_grid(self.grid, start, stop)
         self.first_sample = start
