@@ -2,8 +2,8 @@
 
 The numeric columns' order is :data:`rmp_pin.schema.TIMESERIES_BLOCKS` and nowhere else:
 :meth:`TimeseriesRecorder.record` takes each block by its name. Rows go into a
-preallocated array; the commands' ``info`` dictionaries are stored as one list of values
-per key (``None`` where a step did not report the key), not one dictionary per row.
+preallocated array; of the commands' ``info`` dictionaries only a tuple of values per row
+is kept, grouped in runs of rows that report the same keys (not one dictionary per row).
 :meth:`TimeseriesRecorder.take` returns the rows recorded so far as a DataFrame and starts
 afresh, so that a long trial can be written span by span.
 """
@@ -54,7 +54,10 @@ class TimeseriesRecorder:
     def _start(self) -> None:
         self._values = np.empty((self.capacity, len(TIMESERIES_COLUMNS)))
         self._strategies: list[str] = []
-        self._info: dict[str, list[InfoValue | None]] = {}
+        # Runs of rows whose info has the same keys: (keys, first row, one values tuple per row).
+        self._runs: list[tuple[tuple[str, ...], int, list[tuple[InfoValue, ...]]]] = []
+        self._keys: tuple[str, ...] | None = None
+        self._run_values: list[tuple[InfoValue, ...]] = []
         self._n = 0
 
     def __len__(self) -> int:
@@ -70,15 +73,23 @@ class TimeseriesRecorder:
         n = self._n
         np.concatenate(_blocks_in_row_order(blocks), out=self._values[n])
         self._strategies.append(strategy)
-        columns_by_key = self._info
-        for key, value in info.items():
-            column = columns_by_key.get(key)
-            if column is None:
-                column = columns_by_key[key] = []
-            if len(column) < n:
-                column.extend([None] * (n - len(column)))
-            column.append(value)
+        keys = tuple(info)
+        if keys != self._keys:
+            self._keys, self._run_values = keys, []
+            self._runs.append((keys, n, self._run_values))
+        self._run_values.append(tuple(info.values()))
         self._n = n + 1
+
+    def _info_values(self, key: str) -> list[InfoValue | None]:
+        """The values of ``key`` in every row (``None`` where a row did not report it)."""
+        values: list[InfoValue | None] = []
+        for keys, _, rows in self._runs:
+            if key in keys:
+                i = keys.index(key)
+                values.extend(row[i] for row in rows)
+            else:
+                values.extend([None] * len(rows))
+        return values
 
     def take(self) -> pd.DataFrame:
         """The rows recorded since the last take, as the time-series DataFrame; then empty.
@@ -89,10 +100,8 @@ class TimeseriesRecorder:
         n = self._n
         frame = pd.DataFrame(self._values[:n], columns=list(TIMESERIES_COLUMNS))
         frame[STRATEGY_COLUMN] = pd.Series(self._strategies, dtype="string")
-        for key in sorted(self._info):
-            values = self._info[key]
-            values.extend([None] * (n - len(values)))
-            frame[INFO_PREFIX + key] = info_column(values)
+        for key in sorted({key for keys, _, _ in self._runs for key in keys}):
+            frame[INFO_PREFIX + key] = info_column(self._info_values(key))
         self._start()
         return frame
 

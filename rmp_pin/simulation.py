@@ -144,17 +144,6 @@ def _rk4_steps(settings: SimulationSettings) -> int | None:
     return None
 
 
-def _all_finite(*arrays: NDArray[np.float64]) -> bool:
-    """Whether every entry is finite.
-
-    A sum is finite only if every entry is (or it overflowed: absurd values anyway).
-    """
-    total = 0.0
-    for array in arrays:
-        total += sum(array.tolist())
-    return math.isfinite(total)
-
-
 def simulate(
     deck_motion: DeckMotion,
     controller: Controller,
@@ -248,7 +237,8 @@ def simulate(
                     com, icp = observation.com, observation.capture_point_in_foot
                     command: Command = controller.step(observation, period)
                     tau = np.asarray(command.tau, dtype=float)
-                    if tau.shape != (NV_PERSON,) or not _all_finite(tau):
+                    # A sum is finite only if every entry is (or it overflowed: absurd anyway).
+                    if tau.shape != (NV_PERSON,) or not math.isfinite(sum(tau.tolist())):
                         raise SimulationError(
                             f"controller {controller.name!r} returned tau={tau!r} "
                             f"at t = {t:.3f} s: expected {NV_PERSON} finite values"
@@ -290,7 +280,7 @@ def simulate(
                     if k == n_ticks:
                         break
                     q, v = route.advance(k, t, q, v, tau, first_acceleration)
-                    if not _all_finite(q, v):
+                    if not math.isfinite(sum(q.tolist()) + sum(v.tolist())):
                         raise SimulationError(
                             f"the state became non-finite at t = {t + period:.3f} s; "
                             "try a smaller integrator step"
