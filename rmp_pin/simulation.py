@@ -16,8 +16,12 @@ The dynamics run through one :class:`~rmp_pin.dynamics.routes.DynamicsRoute`: th
 kernel or Python (:attr:`SimulationSettings.dynamics`). The deck is sampled ahead,
 vectorised, at every stage time (:class:`~rmp_pin.motion.deck_sampler.DeckSampler`); the
 :class:`~rmp_pin.recorder.TimeseriesRecorder` fills each row by the schema's named blocks
-(:mod:`rmp_pin.schema`). The sampling and the loop run with one BLAS thread
-(``threadpoolctl``). It is deterministic: the same inputs give byte-identical outputs.
+(:mod:`rmp_pin.schema`). Both work a chunk of :attr:`SimulationSettings.chunk_ticks`
+control instants at a time, and each chunk of rows goes to a ``sink`` (a
+:class:`~rmp_pin.trial_writer.TrialWriter`) or into the returned trial: memory does not
+grow with a streamed trial's length, and the trial does not depend on the chunk size. The
+sampling and the loop run with one BLAS thread (``threadpoolctl``). It is deterministic:
+the same inputs give byte-identical outputs.
 """
 
 from __future__ import annotations
