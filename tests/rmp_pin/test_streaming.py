@@ -174,3 +174,17 @@ def test_peak_memory_of_a_streamed_trial_does_not_grow_with_its_duration(tmp_pat
     long = _peak_python_bytes(tmp_path / "long", 80.0)
     # Four times the simulated time; what grows with it (the events) is small.
     assert long / short < 1.5
+
+
+def test_a_writer_closed_without_finish_raises_and_leaves_no_folder(tmp_path):
+    from rmp_pin.exceptions import RmpPinError
+
+    with pytest.raises(RmpPinError, match="before finish"):
+        with TrialWriter(tmp_path / "out", format="csv") as writer:
+            simulate(
+                default_sea_deck_motion(stance_deg=90.0),
+                JointPdController(),
+                duration_s=0.5,
+                sink=writer,
+            )
+    assert list(tmp_path.iterdir()) == []
