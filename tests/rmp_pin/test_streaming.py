@@ -188,3 +188,11 @@ def test_a_writer_closed_without_finish_raises_and_leaves_no_folder(tmp_path):
                 sink=writer,
             )
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("chunk_ticks", [0, -5, 2.5, True])
+def test_a_chunk_size_that_is_not_a_positive_integer_is_refused_naming_the_field(chunk_ticks):
+    from rmp_pin.exceptions import ParameterError
+
+    with pytest.raises(ParameterError, match="chunk_ticks"):
+        SimulationSettings(chunk_ticks=chunk_ticks)
