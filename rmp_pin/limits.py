@@ -261,11 +261,16 @@ DEFAULT_CONTROL_PERIOD_S = 0.01
 """The simulation's default control period [s] (:class:`rmp_pin.simulation.SimulationSettings`)."""
 
 MEMORY_BYTES_PER_STEP = 2400.0
-"""Peak memory per control step [B]: time series held until saved, and the sea's samples.
+"""Peak memory per control step [B] of a trial held in memory (Python's ``simulate``
+without a sink; ``compare``, ``demo`` and ``tune`` keep their trials).
 
-Measured: 284 MB peak RSS for 20 s, 307 MB for 120 s (2 390 B per extra step). A
-simulation that streams its time series to disk lowers this; update it then.
+Measured: 284 MB peak RSS for 20 s, 307 MB for 120 s (2 390 B per extra step).
 """
+
+STREAMED_PEAK_MEMORY_BYTES = 5.0e8
+"""Peak memory [B] of a trial streamed to its folder (``rmp-pin simulate``), whatever its
+duration: measured 335 MB for 300 s, 410 MB for 1 h and 455 MB for 24 h
+(``benchmarks/bench_memory.py``; ``benchmarks/README.md``, "Memory"), rounded up."""
 
 DISK_BYTES_PER_STEP: dict[str, float] = {"parquet": 520.0, "csv": 1130.0}
 """Time-series file size per control step [B], by format.
@@ -332,6 +337,8 @@ def trial_size_estimate(
     duration_s: float,
     control_period_s: float = DEFAULT_CONTROL_PERIOD_S,
     format: str = "parquet",
+    *,
+    streamed: bool = False,
 ) -> TrialSizeEstimate:
     """Memory, disk and computing time of one trial of ``duration_s``.
 
@@ -343,6 +350,8 @@ def trial_size_estimate(
         duration_s: Simulated time [s].
         control_period_s: Control period [s].
         format: Time-series file format, ``"parquet"`` or ``"csv"``.
+        streamed: The time series goes to disk as it is simulated: memory is
+            :data:`STREAMED_PEAK_MEMORY_BYTES` whatever the duration.
 
     Raises:
         ParameterError: A negative duration, a period ≤ 0 or an unknown format.
@@ -358,7 +367,7 @@ def trial_size_estimate(
     return TrialSizeEstimate(
         duration_s=float(duration_s),
         steps=steps,
-        memory_bytes=steps * MEMORY_BYTES_PER_STEP,
+        memory_bytes=STREAMED_PEAK_MEMORY_BYTES if streamed else steps * MEMORY_BYTES_PER_STEP,
         disk_bytes=steps * DISK_BYTES_PER_STEP[format],
         wall_s=steps * WALL_SECONDS_PER_STEP,
     )
@@ -389,6 +398,7 @@ def check_trial_size(
     control_period_s: float = DEFAULT_CONTROL_PERIOD_S,
     format: str = "parquet",
     owner: str = "",
+    streamed: bool = False,
 ) -> TrialSizeEstimate:
     """Refuse, before any work, a duration that cannot be run here.
 
@@ -406,6 +416,7 @@ def check_trial_size(
         control_period_s: Control period [s].
         format: Time-series file format, ``"parquet"`` or ``"csv"``.
         owner: Prefix of the field in the message (e.g. a file and row), or ``""``.
+        streamed: The trial streams its time series to ``out`` (:func:`trial_size_estimate`).
 
     Returns:
         The estimate of one trial.
@@ -415,7 +426,7 @@ def check_trial_size(
     """
     if not (duration_s > 0.0 and math.isfinite(duration_s)):
         DURATION.check(duration_s, field, owner)
-    estimate = trial_size_estimate(duration_s, control_period_s, format)
+    estimate = trial_size_estimate(duration_s, control_period_s, format, streamed=streamed)
     if not DURATION.contains(duration_s):
         raise ParameterError(
             field,

@@ -156,3 +156,14 @@ def test_a_trial_larger_than_the_machines_memory_is_refused(
         check_trial_size(7200.0, "--duration")
     assert "fits in memory" in str(info.value)
     assert "1 GB" in str(info.value)
+
+
+def test_a_streamed_trial_needs_the_same_memory_whatever_its_duration():
+    from rmp_pin.limits import STREAMED_PEAK_MEMORY_BYTES, trial_size_estimate
+
+    day = trial_size_estimate(86400.0, streamed=True)
+    short = trial_size_estimate(300.0, streamed=True)
+    assert day.memory_bytes == short.memory_bytes == STREAMED_PEAK_MEMORY_BYTES
+    # Held in memory, a day needs 8.64e6 steps × 2400 B: more than streaming by far.
+    assert trial_size_estimate(86400.0).memory_bytes == pytest.approx(8.64e6 * 2400.0)
+    assert day.disk_bytes == trial_size_estimate(86400.0).disk_bytes

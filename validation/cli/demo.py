@@ -10,7 +10,7 @@ from tqdm import tqdm
 from rmp_pin.atomic import check_writable, claim_output_folder
 from rmp_pin.exceptions import ParameterError
 from rmp_pin.limits import check_trial_size
-from rmp_pin.trial import TRIAL_OWNER
+from rmp_pin.trial_writer import TRIAL_OWNER
 from validation.cli.deck_options import (
     add_deck_arguments,
     deck_point_from_args,

@@ -10,7 +10,7 @@ from tqdm import tqdm
 from controllers.registry import make_setup
 from rmp_pin.atomic import check_writable
 from rmp_pin.limits import check_trial_size
-from rmp_pin.trial import TRIAL_OWNER
+from rmp_pin.trial_writer import TRIAL_OWNER, TrialWriter
 from validation.cli.deck_options import add_deck_arguments, deck_motion_from_args
 from validation.cli.flag_types import number
 from validation.studies.trials import default_duration_s, run_trial
@@ -80,27 +80,34 @@ def run(args: argparse.Namespace) -> int:
     )
     make_setup(args.model, args.controller)  # unknown names fail before any work
     if args.duration is not None:  # before a sea of that length is synthesised
-        check_trial_size(args.duration, "--duration", out, format=args.format)
+        check_trial_size(args.duration, "--duration", out, format=args.format, streamed=True)
     deck = deck_motion_from_args(args, duration_s=args.duration)
     duration = args.duration or default_duration_s(deck.ship_motion)
     if args.duration is None and args.motion:
-        check_trial_size(duration, "the whole MOTION.csv (no --duration)", out, format=args.format)
+        whole = "the whole MOTION.csv (no --duration)"
+        check_trial_size(duration, whole, out, format=args.format, streamed=True)
     ticks = round(duration / 0.01)
-    with tqdm(
-        total=ticks,
-        unit="step",
-        desc=f"{args.model}/{args.controller}",
-        disable=args.no_progress or duration < 20,
-        leave=False,
-    ) as bar:
+    # The time series goes to the folder as it is simulated (memory does not grow with the
+    # trial); the folder appears only once the trial is whole.
+    with (
+        TrialWriter(out, format=args.format) as writer,
+        tqdm(
+            total=ticks,
+            unit="step",
+            desc=f"{args.model}/{args.controller}",
+            disable=args.no_progress or duration < 20,
+            leave=False,
+        ) as bar,
+    ):
         trial = run_trial(
             deck,
             model=args.model,
             controller=args.controller,
             duration_s=duration,
             progress=bar.update,
+            sink=writer,
         )
-    trial.metadata["motion_file"] = str(args.motion) if args.motion else None
-    trial.save(out, format=args.format)
-    print(format_summary(trial.summary(), out))
+        trial.metadata["motion_file"] = str(args.motion) if args.motion else None
+        writer.finish(trial.events, trial.metadata)
+    print(format_summary(writer.summary(trial.events, trial.metadata), out))
     return 0

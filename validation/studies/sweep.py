@@ -74,8 +74,8 @@ import pandas as pd
 
 from rmp_pin.atomic import atomic_path, claim_output_folder
 from rmp_pin.exceptions import ParameterError, SimulationError
-from rmp_pin.mii import EVENT_KINDS
 from rmp_pin.motion.deck_motion import DeckMotion
+from rmp_pin.schema import EVENT_KINDS
 from validation.studies.workers import run_in_workers
 
 SWEEP_COLUMNS: dict[str, str] = {
@@ -229,7 +229,7 @@ def sea_deck_motion(task: SweepTask) -> DeckMotion:
 
 
 def task_events(task: SweepTask) -> pd.DataFrame:
-    """The events of one task (schema :data:`rmp_pin.mii.EVENT_COLUMNS`)."""
+    """The events of one task (schema :data:`rmp_pin.schema.EVENT_COLUMNS`)."""
     deck = sea_deck_motion(task)
     if task.model == GRAHAM:
         from rmp_pin.graham.graham_block import GrahamBlock

@@ -15,6 +15,7 @@ import shutil
 from pathlib import Path
 
 import pandas as pd
+import pyarrow.parquet as pq
 import pytest
 
 from rmp_pin.atomic import MANIFEST_NAME, atomic_path, read_manifest
@@ -166,16 +167,16 @@ def test_a_manifest_naming_a_file_outside_its_folder_is_refused_and_nothing_remo
     assert outside.read_text(encoding="utf-8") == "keep me"
 
 
-def _fill_the_disk(self: pd.DataFrame, path: object, **_: object) -> None:
-    """What pyarrow does on a full disk: part of the file, then an OSError without errno."""
-    Path(str(path)).write_bytes(b"PAR1 partial")
+def _fill_the_open_file(self: pq.ParquetWriter, table: object, **_: object) -> None:
+    """What pyarrow's writer does on a full disk: an OSError without errno."""
     raise OSError("Error writing bytes to file. Detail: [errno 28] No space left on device")
 
 
 def test_a_full_disk_names_the_file_and_keeps_nothing_partial(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys
 ) -> None:
-    monkeypatch.setattr(pd.DataFrame, "to_parquet", _fill_the_disk)
+    # The simulation streams its time series through a ParquetWriter.
+    monkeypatch.setattr(pq.ParquetWriter, "write_table", _fill_the_open_file)
     out = tmp_path / "out"
     assert main(["simulate", *REGULAR, "--out", str(out)]) == 2
     stderr = capsys.readouterr().err
