@@ -17,7 +17,11 @@ import pandas as pd
 from controllers.registry import make_setup
 from rmp_pin.atomic import atomic_path, check_writable
 from rmp_pin.limits import STANCE, check_trial_size
-from validation.cli.deck_options import add_deck_arguments, deck_motion_from_args
+from validation.cli.deck_options import (
+    add_deck_arguments,
+    add_trial_arguments,
+    deck_motion_from_args,
+)
 from validation.cli.flag_types import number, numbers_in_range
 from validation.studies.compare import COMPARISON_OWNER, compare_controllers
 
@@ -44,27 +48,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--model", default="rmp", help="rmp (ankle/hip) or ip (ankle only)")
     parser.add_argument(
-        "--duration",
-        type=number,
-        default=None,
-        metavar="S",
-        help="simulated time [s] (default: the whole record; 300 s for --deck)",
-    )
-    parser.add_argument(
         "--window-s",
         type=number,
         default=5.0,
         help="event-matching window [s] (default 5, Thesis §5.5)",
     )
-    parser.add_argument(
-        "--out", required=True, metavar="DIR", help="output folder: new, empty or a previous one"
-    )
-    parser.add_argument(
-        "--format",
-        choices=("parquet", "csv"),
-        default="parquet",
-        help="trial time-series format (default parquet)",
-    )
+    add_trial_arguments(parser, out_help="output folder: new, empty or a previous comparison")
 
 
 def stances_deg(tokens: list[str]) -> list[float]:

@@ -127,6 +127,24 @@ def add_deck_arguments(parser: argparse.ArgumentParser, *, stance: bool = True) 
         )
 
 
+def add_trial_arguments(parser: argparse.ArgumentParser, *, out_help: str) -> None:
+    """``--duration``, ``--out`` and ``--format``: the flags of a command that writes trials."""
+    parser.add_argument(
+        "--duration",
+        type=number,
+        default=None,
+        metavar="S",
+        help="simulated time [s] (default: the whole record; 300 s for --deck)",
+    )
+    parser.add_argument("--out", required=True, metavar="DIR", help=out_help)
+    parser.add_argument(
+        "--format",
+        choices=("parquet", "csv"),
+        default="parquet",
+        help="trial time-series file format (default parquet)",
+    )
+
+
 def sea_ship_motion_from_args(args: argparse.Namespace, duration_s: float) -> ShipMotion:
     """The built-in sea's ship motion with the command line's sea and ship options."""
     from rmp_pin.presets import (

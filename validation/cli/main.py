@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import signal
 import sys
 from collections.abc import Sequence
 from types import ModuleType
@@ -74,9 +75,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         where = f"{error.filename}: " if error.filename else ""
         print(f"rmp-pin {args.command}: error: {where}{error.strerror or error}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as interruption:
+        # The shell's convention: 128 + the signal's number (SIGINT 2, SIGTERM 15).
+        from validation.studies.workers import Terminated
+
+        signal_number = signal.SIGTERM if isinstance(interruption, Terminated) else signal.SIGINT
         print(f"rmp-pin {args.command}: interrupted", file=sys.stderr)
-        return 130
+        return 128 + int(signal_number)
     return int(status or EXIT_OK)
 
 

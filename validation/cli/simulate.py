@@ -11,8 +11,11 @@ from controllers.registry import make_setup
 from rmp_pin.atomic import check_writable
 from rmp_pin.limits import check_trial_size
 from rmp_pin.trial_writer import TRIAL_OWNER, TrialWriter
-from validation.cli.deck_options import add_deck_arguments, deck_motion_from_args
-from validation.cli.flag_types import number
+from validation.cli.deck_options import (
+    add_deck_arguments,
+    add_trial_arguments,
+    deck_motion_from_args,
+)
 from validation.studies.trials import default_duration_s, run_trial
 
 NAME = "simulate"
@@ -28,23 +31,21 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default="vmc",
         help="vmc (thesis ch. 4), qp, or pd (a joint PD hold, no MIIs)",
     )
-    parser.add_argument(
-        "--duration",
-        type=number,
-        default=None,
-        metavar="S",
-        help="simulated time [s] (default: the whole record; 300 s for --deck)",
-    )
-    parser.add_argument(
-        "--out", required=True, metavar="DIR", help="output folder: new, empty or a previous trial"
-    )
-    parser.add_argument(
-        "--format",
-        choices=("parquet", "csv"),
-        default="parquet",
-        help="time-series file format (default parquet)",
-    )
+    add_trial_arguments(parser, out_help="output folder: new, empty or a previous trial")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+SHOWN_MII_TIMES = 20
+"""At most this many MII times in the summary; all of them are in ``events.csv``."""
+
+
+def format_times(times_s: list[float]) -> str:
+    """``"12.3, 45.6"``; past :data:`SHOWN_MII_TIMES` the rest is counted, not listed."""
+    if not times_s:
+        return "none"
+    shown = ", ".join(f"{t:.1f}" for t in times_s[:SHOWN_MII_TIMES])
+    more = len(times_s) - SHOWN_MII_TIMES
+    return shown + (f", … and {more} more (events.csv)" if more > 0 else "")
 
 
 def format_summary(summary: dict[str, object], out: Path) -> str:
@@ -60,7 +61,7 @@ def format_summary(summary: dict[str, object], out: Path) -> str:
             if summary["duration_s"]
             else ""
         ),
-        "MII times [s]    " + (", ".join(f"{t:.1f}" for t in times) if times else "none"),
+        "MII times [s]    " + format_times(times),
         f"falls            {summary['falls']}",
         f"ankle/hip share  {100 * float(summary['ankle_hip_share']):.1f} % of the time",  # type: ignore[arg-type]
         f"max |COP| x, y   {summary['max_abs_cop_x_m']:.3f} m, {summary['max_abs_cop_y_m']:.3f} m",

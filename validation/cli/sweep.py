@@ -13,10 +13,8 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import re
 
 from rmp_pin.atomic import check_writable
-from rmp_pin.decimal_text import DECIMAL_SYNTAX, parse_decimal
 from rmp_pin.exceptions import ParameterError
 from rmp_pin.limits import (
     PEAK_PERIOD,
@@ -140,15 +138,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def axis_in_range(spec: str, flag: str, limit: Limit) -> list[float]:
-    """A sweep axis (:func:`validation.studies.sweep.parse_axis`) of plain decimals in range.
+    """A sweep axis (:func:`validation.studies.sweep.parse_axis`: plain decimals) in range.
 
     Raises:
         ParameterError: Naming ``flag``: a part is not a plain decimal, or a value is
             outside ``limit``.
     """
-    for part in re.split("[:,]", spec):
-        if parse_decimal(part) is None:
-            raise ParameterError(flag, spec, f"{DECIMAL_SYNTAX}; {part!r} is not")
     values = parse_axis(spec, flag)
     for value in values:
         if not limit.contains(value):
@@ -171,7 +166,8 @@ def run(args: argparse.Namespace) -> int:
         raise ParameterError("--max-tasks", args.max_tasks, "a whole number >= 1")
     axes = {"--headings": args.headings, "--hs": args.hs, "--stance-deg": args.stance_deg}
     sizes = {flag: axis_size(spec, flag) for flag, spec in axes.items()}
-    check_task_count({**sizes, "--models": len(models)}, args.max_tasks)
+    count = check_task_count({**sizes, "--models": len(models)}, args.max_tasks)
+    check_trial_size(args.duration, "--duration", trials=count)  # no time series kept
     tasks = sweep_tasks(
         headings_deg=axis_in_range(args.headings, "--headings", SWEEP_WAVE_HEADING),
         hs_m=axis_in_range(args.hs, "--hs", SIGNIFICANT_WAVE_HEIGHT),
@@ -182,7 +178,6 @@ def run(args: argparse.Namespace) -> int:
         controller=args.controller,
         base_seed=args.seed,
     )
-    check_trial_size(args.duration, "--duration", trials=len(tasks))  # no time series kept
     from controllers.registry import make_setup
 
     for model in sorted({m for m in models if m != "graham"}):

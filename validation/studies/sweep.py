@@ -73,7 +73,15 @@ from pathlib import Path
 import pandas as pd
 
 from rmp_pin.atomic import atomic_path, claim_output_folder
+from rmp_pin.decimal_text import DECIMAL_SYNTAX, parse_decimal
 from rmp_pin.exceptions import ParameterError, SimulationError
+from rmp_pin.limits import (
+    DURATION,
+    PEAK_PERIOD,
+    SIGNIFICANT_WAVE_HEIGHT,
+    STANCE,
+    SWEEP_WAVE_HEADING,
+)
 from rmp_pin.motion.deck_motion import DeckMotion
 from rmp_pin.schema import EVENT_KINDS
 from validation.studies.workers import run_in_workers
@@ -146,22 +154,17 @@ class SweepTask:
             raise ParameterError("model", self.model, f"one of {list(SWEEP_MODELS)}", owner)
         if self.model == GRAHAM:
             object.__setattr__(self, "controller", "")
-        for name, ok, allowed in (
-            ("heading_deg", 0.0 <= self.heading_deg <= 360.0, "0 <= value <= 360 deg"),
-            ("hs_m", 0.0 < self.hs_m <= 20.0, "0 < value <= 20 m"),
-            ("tp_s", 0.0 < self.tp_s <= 30.0, "0 < value <= 30 s"),
-            ("stance_deg", math.isfinite(self.stance_deg), "a finite angle [deg]"),
-            ("duration_s", 0.0 < self.duration_s < math.inf, "a finite duration > 0 s"),
-            (
-                "base_seed",
-                isinstance(self.base_seed, int) and self.base_seed >= 0,
-                "an integer >= 0",
-            ),
+        # The ranges every command shares (rmp_pin.limits), with their sources.
+        for name, limit in (
+            ("heading_deg", SWEEP_WAVE_HEADING),
+            ("hs_m", SIGNIFICANT_WAVE_HEIGHT),
+            ("tp_s", PEAK_PERIOD),
+            ("stance_deg", STANCE),
+            ("duration_s", DURATION),
         ):
-            if not ok:
-                raise ParameterError(name, getattr(self, name), allowed, owner)
-        for name in ("heading_deg", "hs_m", "tp_s", "stance_deg", "duration_s"):
-            object.__setattr__(self, name, float(getattr(self, name)))
+            object.__setattr__(self, name, limit.check(getattr(self, name), name, owner))
+        if not (isinstance(self.base_seed, int) and self.base_seed >= 0):
+            raise ParameterError("base_seed", self.base_seed, "an integer >= 0", owner)
 
     @property
     def seed(self) -> int:
@@ -439,10 +442,18 @@ def _progress_bar(total: int, done: int, enabled: bool):  # -> tqdm or _NoBar
 _AXIS_FORMS = "'start:stop:step' (stop included, step > 0) or comma-separated numbers"
 
 
+def _number(text: str, name: str, spec: str) -> float:
+    """A plain decimal (:func:`rmp_pin.decimal_text.parse_decimal`); else an error naming it."""
+    value = parse_decimal(text)
+    if value is None:
+        raise ParameterError(name, spec, f"{DECIMAL_SYNTAX}; {text!r} is not", "rmp-pin sweep")
+    return value
+
+
 def _axis_range(spec: str, name: str) -> tuple[float, float, int]:
     """``(start, step, count)`` of a ``"start:stop:step"`` axis."""
     try:
-        start, stop, step = (float(part) for part in spec.strip().split(":"))
+        start, stop, step = (_number(part, name, spec) for part in spec.strip().split(":"))
     except ValueError:
         raise ParameterError(name, spec, _AXIS_FORMS, "rmp-pin sweep") from None
     if not (all(map(math.isfinite, (start, stop, step))) and step > 0.0 and stop >= start):
@@ -481,10 +492,7 @@ def parse_axis(spec: str, name: str) -> list[float]:
         start, step, count = _axis_range(spec, name)
         values = [start + i * step for i in range(count)]
     else:
-        try:
-            values = [float(part) for part in spec.strip().split(",")]
-        except ValueError:
-            raise ParameterError(name, spec, _AXIS_FORMS, "rmp-pin sweep") from None
+        values = [_number(part, name, spec) for part in spec.strip().split(",")]
     if not values or not all(math.isfinite(v) for v in values):
         raise ParameterError(name, spec, _AXIS_FORMS, "rmp-pin sweep")
     return [round(v, 9) for v in values]

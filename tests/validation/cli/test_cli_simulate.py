@@ -204,3 +204,15 @@ def test_a_convention_with_a_builtin_deck_is_refused(tmp_path):
         )
         == 2
     )
+
+
+def test_the_summary_lists_at_most_twenty_mii_times_and_counts_the_rest():
+    from validation.cli.simulate import SHOWN_MII_TIMES, format_times
+
+    assert format_times([]) == "none"
+    assert format_times([1.0, 2.25]) == "1.0, 2.2"
+    many = [float(i) for i in range(4558)]
+    text = format_times(many)
+    assert text.count(",") == SHOWN_MII_TIMES  # 20 times, then "… and 4538 more"
+    assert text.endswith("… and 4538 more (events.csv)")
+    assert "19.0" in text and "20.0" not in text

@@ -333,7 +333,7 @@ def test_sigterm_stops_a_sweep_cleanly_keeping_its_finished_tasks_and_no_child_s
         children = _descendants(sweep.pid)
         sweep.send_signal(signal.SIGTERM)
         status = sweep.wait(timeout=BOUND_S / 2)
-    assert status == 130
+    assert status == 143  # 128 + SIGTERM, as a shell reports a process it ended
     assert "rmp-pin sweep: interrupted" in (tmp_path / "stderr.txt").read_text()
     assert stored <= set((out / "tasks").glob("*.parquet"))  # nothing finished is lost
     # No temporary file left (the folder's manifest is no temporary file).
