@@ -16,7 +16,7 @@ rmp-pin uses
 * ``COM, COṀ`` — the COM's horizontal position and its velocity *relative to the deck*.
 
 The rotational (Euler, centrifugal) terms at the COM are left out of ``g_n``: at ship
-rates they are about ``ω̇ h ≈ 0.05 m/s²`` against 9.81. On a still deck this is exactly the
+rates they are about ``ω̇ h ≈ 0.05 m/s²`` against 9.8. On a still deck this is exactly the
 thesis's formula.
 """
 

@@ -78,6 +78,7 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
+from rmp_pin.constants import STANDARD_GRAVITY_MPS2
 from rmp_pin.exceptions import ParameterError
 from rmp_pin.graham.upcrossing import upcrossing_times
 from rmp_pin.mii import Event, events_frame
@@ -126,7 +127,8 @@ class GrahamBlock:
         friction_coefficient: ``μ`` of the shoes on the deck [-] (default 0.7).
         gyration_ratio: ``k²/h²``, the block's squared radius of gyration about its centre
             of mass over ``h²`` [-] (default 1/3: Graham's slender block of height 2h).
-        gravity_mps2: Magnitude of gravity [m/s²].
+        gravity_mps2: Magnitude of gravity [m/s²] (default the standard gravity,
+            :data:`rmp_pin.constants.STANDARD_GRAVITY_MPS2`).
     """
 
     com_height_m: float = 0.87
@@ -134,7 +136,7 @@ class GrahamBlock:
     longitudinal_tipping_coefficient: float = 1.0 / 6.0
     friction_coefficient: float = 0.7
     gyration_ratio: float = 1.0 / 3.0
-    gravity_mps2: float = 9.81
+    gravity_mps2: float = STANDARD_GRAVITY_MPS2
 
     def __post_init__(self) -> None:
         def check(name: str, low: float, high: float, unit: str) -> None:

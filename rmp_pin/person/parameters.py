@@ -29,6 +29,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
+from rmp_pin.constants import STANDARD_GRAVITY_MPS2
 from rmp_pin.exceptions import ParameterError
 
 
@@ -86,7 +87,8 @@ class RmpParameters:
         ankle_height_m: Height of the ankle's universal joint above the sole [m].
         ankle_torque_limit_nm: Limit on each ankle torque [N·m] (§4.4: 237).
         support: The support rectangle.
-        gravity_mps2: Magnitude of gravity [m/s²].
+        gravity_mps2: Magnitude of gravity [m/s²] (default the standard gravity,
+            :data:`rmp_pin.constants.STANDARD_GRAVITY_MPS2`).
         hip_rotor_inertia_kgm2: Rotor inertia on each hip axis [kg·m²] (see module doc).
         ankle_range_rad: Ankle joint range, symmetric, each axis [rad].
         hip_range_rad: Range of each hip axis used for fall detection [rad].
@@ -102,7 +104,7 @@ class RmpParameters:
     ankle_height_m: float = 0.0
     ankle_torque_limit_nm: float = 237.0
     support: SupportRectangle = dataclasses.field(default_factory=SupportRectangle)
-    gravity_mps2: float = 9.81
+    gravity_mps2: float = STANDARD_GRAVITY_MPS2
     hip_rotor_inertia_kgm2: float = 1e-3
     ankle_range_rad: float = 0.7
     hip_range_rad: float = 1.2

@@ -15,10 +15,8 @@ from typing import cast
 
 import numpy as np
 
+from rmp_pin.constants import STANDARD_GRAVITY_MPS2
 from rmp_pin.exceptions import ParameterError
-
-GRAVITY_MPS2 = 9.80665
-"""Standard gravity ``g`` [m/s²]."""
 
 ROLL_GYRATION_RATIO_DEFAULT = 0.4
 """Default roll radius of gyration, including added inertia, as a fraction of the beam ``B0``.
@@ -101,7 +99,7 @@ class HullParameters:
     def roll_natural_frequency_radps(self) -> float:
         """``ω_φ = √(g GM) / r_xx`` [rad/s]."""
         radius = cast(float, self.roll_gyration_radius_m)  # resolved in __post_init__
-        return math.sqrt(GRAVITY_MPS2 * self.metacentric_height_m) / radius
+        return math.sqrt(STANDARD_GRAVITY_MPS2 * self.metacentric_height_m) / radius
 
     @property
     def roll_natural_period_s(self) -> float:

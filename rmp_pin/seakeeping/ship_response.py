@@ -70,8 +70,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from rmp_pin.constants import STANDARD_GRAVITY_MPS2
 from rmp_pin.exceptions import ParameterError
-from rmp_pin.seakeeping.hull_parameters import GRAVITY_MPS2, HullParameters
+from rmp_pin.seakeeping.hull_parameters import HullParameters
 
 
 def encounter_frequency(
@@ -86,7 +87,7 @@ def encounter_frequency(
         speed_mps: Ship speed ``U`` [m/s].
     """
     omega = np.asarray(omega_radps, dtype=float)
-    return omega - omega**2 * speed_mps * np.cos(wave_heading_rad) / GRAVITY_MPS2
+    return omega - omega**2 * speed_mps * np.cos(wave_heading_rad) / STANDARD_GRAVITY_MPS2
 
 
 def length_mean(
@@ -153,7 +154,7 @@ class ShipResponse:
             raise ParameterError(
                 "speed_mps", speed_mps, "a finite speed ≥ 0 [m/s]", type(self).__name__
             )
-        g = GRAVITY_MPS2
+        g = STANDARD_GRAVITY_MPS2
         hull = self.hull
         L, T, B = hull.length_m, hull.draught_m, hull.effective_breadth_m
         k = omega**2 / g

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from controllers.registry import make_setup
+from rmp_pin.constants import STANDARD_GRAVITY_MPS2
 from rmp_pin.dynamics.integrators import Rk4
 from rmp_pin.motion.deck_motion import DeckMotion
 from rmp_pin.motion.ship_motion import QuadraticShipMotion, RegularWaveShipMotion
@@ -37,7 +38,9 @@ def test_the_ip_withstands_the_linear_pendulums_largest_forward_push():
     # Hand-computed: the IP survives while ICP₀ = v₀/ω stays inside the toe, J = m ω l.
     settings = PushRecoverySettings(tolerance_ns=0.5)
     measured = max_push("ip", "forward", settings)
-    assert measured == pytest.approx(78.0 * math.sqrt(9.81 / 0.87) * 0.20, rel=0.03)
+    assert measured == pytest.approx(
+        78.0 * math.sqrt(STANDARD_GRAVITY_MPS2 / 0.87) * 0.20, rel=0.03
+    )
 
 
 def test_the_ankle_hip_strategy_withstands_a_strictly_larger_sagittal_push():

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from controllers.joint_pd import JointPdController, JointPdGains
+from rmp_pin.constants import STANDARD_GRAVITY_MPS2
 from rmp_pin.exceptions import ParameterError
 from rmp_pin.motion.deck_motion import DeckState
 from rmp_pin.person.model import (
@@ -30,7 +31,7 @@ def torques(observation, rmp, q, v):
 
 
 def test_every_joint_gets_kp_times_its_error_minus_kd_times_its_rate_by_hand(rmp, observation):
-    # Default gains: ankle 1500/300, leg 8000/900, masses 2000/300; m g = 78 · 9.81 N.
+    # Default gains: ankle 1500/300, leg 8000/900, masses 2000/300; m g = 78 · 9.80665 N.
     q = rmp.neutral_person_configuration()
     q[Q_ANKLE] = (0.01, -0.02)
     q[Q_LEG] += 0.01
@@ -41,7 +42,7 @@ def test_every_joint_gets_kp_times_its_error_minus_kd_times_its_rate_by_hand(rmp
     v[V_MASSES] = (0.0, 0.1, 0.0)
     tau = torques(observation, rmp, q, v)
     np.testing.assert_allclose(tau[V_ANKLE], [-15.0 - 30.0, 30.0])
-    assert tau[V_LEG] == pytest.approx(78.0 * 9.81 - 80.0 + 18.0)
+    assert tau[V_LEG] == pytest.approx(78.0 * STANDARD_GRAVITY_MPS2 - 80.0 + 18.0)
     np.testing.assert_allclose(tau[V_MASSES], [-20.0, 40.0 - 30.0, 0.0])
     np.testing.assert_allclose(tau[V_HIP], 0.0)
 
@@ -95,7 +96,7 @@ def test_the_leg_carries_the_deck_normal_apparent_gravity(rmp, observation):
     heaving = DeckState(0.0, np.zeros(3), np.eye(3), np.zeros(6), np.array([0, 0, 2.0, 0, 0, 0]))
     state = observation(rmp, rmp.neutral_person_configuration(), np.zeros(9), heaving)
     tau = JointPdController().step(state, 0.01).tau
-    assert tau[V_LEG] == pytest.approx(78.0 * (9.81 + 2.0))
+    assert tau[V_LEG] == pytest.approx(78.0 * (STANDARD_GRAVITY_MPS2 + 2.0))
 
 
 def test_a_negative_gain_is_refused_with_its_name():

@@ -8,13 +8,14 @@ import numpy as np
 import pytest
 
 from rmp_pin.balance import apparent_gravity_in_foot, capture_point, com_in_foot
+from rmp_pin.constants import STANDARD_GRAVITY_MPS2
 from rmp_pin.controller import Observation
 from rmp_pin.motion.deck_motion import DeckMotion, DeckState
 from rmp_pin.motion.ship_motion import RegularWaveShipMotion
 from rmp_pin.person.model import V_ANKLE, RmpModel
 from rmp_pin.person.parameters import RmpParameters
 
-G = 9.81
+G = STANDARD_GRAVITY_MPS2  # the model's default gravity
 
 
 def rot_x(angle_rad: float) -> np.ndarray:
@@ -51,7 +52,7 @@ def test_a_still_deck_rolled_by_phi_feels_g_cos_phi_along_its_normal_and_g_sin_p
 
 def test_a_level_deck_accelerating_upward_at_2_mps2_adds_2_mps2_to_the_apparent_gravity():
     np.testing.assert_allclose(
-        gravity_of(deck_state(acceleration=[0.0, 0.0, 2.0, 0.0, 0.0, 0.0])), [0.0, 0.0, -11.81]
+        gravity_of(deck_state(acceleration=[0.0, 0.0, 2.0, 0.0, 0.0, 0.0])), [0.0, 0.0, -(G + 2.0)]
     )
 
 

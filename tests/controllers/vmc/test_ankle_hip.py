@@ -7,6 +7,7 @@ from scipy.spatial.transform import Rotation
 from controllers.registry import make_setup
 from controllers.vmc.ankle_hip import AnkleHipController, quaternion_difference
 from controllers.vmc.gains import HipGains
+from rmp_pin.constants import STANDARD_GRAVITY_MPS2
 from rmp_pin.mii import CapturePointExitDetector, StrategySwitchDetector
 from rmp_pin.person.model import V_ANKLE, V_HIP, RmpModel
 from rmp_pin.person.parameters import RmpParameters
@@ -19,7 +20,7 @@ def forward_moving_state(rmp, com_speed_mps):
 
 
 def icp_for(rmp, speed):
-    return speed * math.sqrt(rmp.parameters.com_height_m / 9.81)
+    return speed * math.sqrt(rmp.parameters.com_height_m / STANDARD_GRAVITY_MPS2)
 
 
 def test_the_lunge_starts_when_the_icp_leaves_and_ends_only_inside_the_hysteresis(
@@ -28,7 +29,7 @@ def test_the_lunge_starts_when_the_icp_leaves_and_ends_only_inside_the_hysteresi
     rmp = RmpModel()
     controller = AnkleHipController(rmp.parameters)
     toe, margin = rmp.parameters.support.toe_m, HipGains().hysteresis_m
-    omega = 1.0 / math.sqrt(rmp.parameters.com_height_m / 9.81)
+    omega = 1.0 / math.sqrt(rmp.parameters.com_height_m / STANDARD_GRAVITY_MPS2)
     deck = still_deck.state(0.0)
 
     def step(icp_x):

@@ -8,6 +8,7 @@ import pytest
 from controllers.vmc.ankle_hip import AnkleHipController
 from controllers.vmc.ankle_strategy import AnkleStrategyController
 from controllers.vmc.gains import CapturePointGains, HipGains, PrismaticPdGains
+from rmp_pin.constants import STANDARD_GRAVITY_MPS2
 from rmp_pin.exceptions import ParameterError
 from rmp_pin.person.model import Q_LEG, Q_MASSES, V_ANKLE, RmpModel
 from rmp_pin.person.parameters import RmpParameters
@@ -102,7 +103,7 @@ def test_icp_decays_at_kp_times_the_pendulum_rate(still_deck):
         initial_state=(q, v),
     )
     ts = trial.timeseries
-    omega = math.sqrt(9.81 / parameters.com_height_m)
+    omega = math.sqrt(STANDARD_GRAVITY_MPS2 / parameters.com_height_m)
     icp0 = 0.01 / omega
     expected = icp0 * np.exp(-CapturePointGains().kp * omega * ts["time_s"].to_numpy())
     np.testing.assert_allclose(ts["icp_x_m"].to_numpy(), expected, atol=0.02 * icp0)

@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
 from controllers.joint_pd import JointPdController
+from rmp_pin.constants import STANDARD_GRAVITY_MPS2
 from rmp_pin.dynamics.deck_dynamics import forward_dynamics, inverse_dynamics
 from rmp_pin.dynamics.integrators import Rk4
 from rmp_pin.motion.deck_motion import DeckMotion, DeckState
@@ -191,7 +192,7 @@ def test_a_deck_accelerating_upward_equals_a_fixed_deck_under_stronger_gravity(
 ):
     a = 2.5  # [m/s²]
     heaving = DeckMotion(QuadraticShipMotion(acceleration=(0.0, 0.0, a, 0.0, 0.0, 0.0)))
-    heavy = RmpModel(RmpParameters(gravity_mps2=9.81 + a))
+    heavy = RmpModel(RmpParameters(gravity_mps2=STANDARD_GRAVITY_MPS2 + a))
     lifted = simulate_pd(heaving, tilted_state)
     fixed = simulate_pd(still_deck, tilted_state, rmp=heavy)
     assert lifted.timeseries["deck_z_m"].iloc[-1] == pytest.approx(0.5 * a * 2.0**2)

@@ -9,6 +9,7 @@ import pytest
 from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
+from rmp_pin.constants import STANDARD_GRAVITY_MPS2
 from rmp_pin.exceptions import ParameterError
 from rmp_pin.graham.graham_block import GrahamBlock
 from rmp_pin.graham.upcrossing import rice_upcrossing_rate, upcrossing_times
@@ -22,7 +23,7 @@ from rmp_pin.motion.ship_motion import (
 )
 from rmp_pin.person.parameters import RmpParameters
 
-G = 9.81
+G = STANDARD_GRAVITY_MPS2  # the block's default gravity
 
 
 class SinusoidSumShipMotion(ShipMotion):

@@ -3,8 +3,8 @@ import math
 import numpy as np
 import pytest
 
+from rmp_pin.constants import STANDARD_GRAVITY_MPS2 as G
 from rmp_pin.exceptions import ParameterError
-from rmp_pin.seakeeping.hull_parameters import GRAVITY_MPS2 as G
 from rmp_pin.seakeeping.hull_parameters import HullParameters
 from rmp_pin.seakeeping.ship_response import ShipResponse, encounter_frequency, length_slope
 

@@ -4,6 +4,7 @@ import math
 import pandas as pd
 import pytest
 
+from rmp_pin.constants import STANDARD_GRAVITY_MPS2
 from rmp_pin.exceptions import ParameterError
 from validation.cli import push_recovery
 
@@ -24,9 +25,9 @@ def test_push_recovery_prints_the_table_and_writes_the_csv(tmp_path, capsys):
     row = pd.read_csv(out).iloc[0]
     # An independent value: the linear inverted pendulum withstands a push J while its
     # capture point (J/m)/ω stays within the heel, 0.06 m behind the ankle: J = m ω l with
-    # ω = √(g/h) = √(9.81/0.87), 15.72 N·s. The README: the IP matches it within 3 %; the
+    # ω = √(g/h) = √(9.80665/0.87), 15.72 N·s. The README: the IP matches it within 3 %; the
     # bisection returns the lower end of a 0.25-N·s bracket.
-    limit_ns = 78.0 * math.sqrt(9.81 / 0.87) * 0.06
+    limit_ns = 78.0 * math.sqrt(STANDARD_GRAVITY_MPS2 / 0.87) * 0.06
     assert 0.97 * limit_ns - 0.25 <= row["ip_max_push_ns"] <= 1.03 * limit_ns
     # Thesis ch. 4 (Kiemel): the ankle/hip strategy withstands a larger push.
     assert row["rmp_max_push_ns"] > row["ip_max_push_ns"] + 0.25

@@ -10,6 +10,7 @@ import pandas as pd
 import pytest
 
 from rmp_pin.balance import distance_outside_m
+from rmp_pin.constants import STANDARD_GRAVITY_MPS2
 from rmp_pin.controller import Command, Controller
 from rmp_pin.exceptions import ParameterError
 from rmp_pin.motion.deck_motion import DeckMotion
@@ -96,7 +97,9 @@ def test_comparing_vmc_and_qp_gives_one_row_each_with_the_documented_schema(
     # 3 s at 100 Hz: 300 steps, timed inside the trials this call ran, so their total is
     # part of its wall time; a QP solve from Python takes more than a microsecond.
     assert 1.0 < qp["us_per_step"] and 300 * qp["us_per_step"] * 1e-6 < wall_time_s
-    assert qp["rms_tau_leg_n"] == pytest.approx(78 * 9.81, rel=0.05)  # carries the body
+    assert qp["rms_tau_leg_n"] == pytest.approx(
+        78 * STANDARD_GRAVITY_MPS2, rel=0.05
+    )  # carries the body
     assert set(result.trials) == {"vmc", "qp"}
 
 

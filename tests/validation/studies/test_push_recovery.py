@@ -10,6 +10,7 @@ import pytest
 
 import validation.studies.push_recovery as push_recovery
 from rmp_pin.balance import com_in_foot
+from rmp_pin.constants import STANDARD_GRAVITY_MPS2
 from rmp_pin.person.model import RmpModel
 from rmp_pin.person.parameters import RmpParameters
 from validation.studies.push_recovery import (
@@ -100,7 +101,7 @@ def test_the_ip_backward_limit_is_the_linear_pendulum_limit_at_the_heel(ip_backw
     # README: the IP's limits equal the linear pendulum's m ω l within 3 %; the heel is
     # 0.06 m behind the ankle. The bisection returns the lower end of a 0.25-N·s bracket.
     expected = linear_pendulum_limit_ns(RmpParameters().support.heel_m)
-    assert expected == pytest.approx(78.0 * math.sqrt(9.81 / 0.87) * 0.06)
+    assert expected == pytest.approx(78.0 * math.sqrt(STANDARD_GRAVITY_MPS2 / 0.87) * 0.06)
     assert 0.97 * expected - 0.25 <= ip_backward_limit_ns <= 1.03 * expected
 
 
