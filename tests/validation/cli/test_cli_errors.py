@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import pytest
@@ -11,11 +10,7 @@ from rmp_pin.exceptions import MAX_MESSAGE_CHARS
 from validation.cli.main import main
 
 
-@pytest.mark.skipif(
-    not (Path("/proc").is_dir() and os.access("/proc", os.W_OK)),
-    reason="needs a folder that passes the up-front check but refuses the write",
-)
-def test_a_demo_whose_workers_cannot_write_exits_2_with_their_error_not_a_broken_pool(
+def test_a_demo_into_a_folder_that_refuses_writes_exits_2_with_that_error_not_a_broken_pool(
     capsys,
 ):
     # /proc refuses every folder made in it. The up-front check of --out now finds that

@@ -93,6 +93,7 @@ def test_the_same_base_seed_gives_the_same_table_and_another_gives_other_seas(tm
 
 def test_a_dask_cluster_gives_the_same_table_as_local_worker_processes(tmp_path):
     import distributed  # the test extra installs it: a missing one fails, never skips
+
     tasks = _tiny_sweep()
     local = run_sweep(tasks, tmp_path / "local", workers=2, progress=False).table
     with distributed.LocalCluster(
