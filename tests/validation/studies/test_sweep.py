@@ -323,7 +323,6 @@ def _wait_until_gone(pids: set[int]) -> set[int]:
     return alive
 
 
-@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
 def test_sigterm_stops_a_sweep_cleanly_keeping_its_finished_tasks_and_no_child_survives(
     tmp_path,
 ):
@@ -342,7 +341,6 @@ def test_sigterm_stops_a_sweep_cleanly_keeping_its_finished_tasks_and_no_child_s
     assert _wait_until_gone(children) == set()
 
 
-@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
 def test_the_workers_and_the_resource_tracker_end_when_a_sweep_is_killed(tmp_path):
     with open(tmp_path / "stderr.txt", "w") as stderr:
         sweep = _start_sweep(tmp_path / "out", stderr)
