@@ -39,8 +39,9 @@ include = _cmeel_include()
 kernel = Pybind11Extension(
     "_rmp_pin_kernel",
     ["rmp_pin/dynamics/_kernel.cpp"],
-    # The compiled twins of the stock controllers and detectors (issue #17).
-    depends=["rmp_pin/dynamics/_twin.hpp"],
+    # The compiled twins of the stock controllers and detectors, and the QP controller's
+    # matrix build (issue #17).
+    depends=["rmp_pin/dynamics/_twin.hpp", "rmp_pin/dynamics/_qp_build.hpp"],
     include_dirs=[include, os.path.join(include, "eigen3")],
     # The definitions Pinocchio's CMake package exports for its headers (a 25-joint variant).
     define_macros=[

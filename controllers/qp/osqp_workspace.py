@@ -34,7 +34,7 @@ both routes the same way.
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import osqp
@@ -42,7 +42,7 @@ import qpsolvers
 import scipy.sparse as spa
 from numpy.typing import NDArray
 
-__all__ = ["OsqpWorkspace"]
+__all__ = ["OsqpResult", "OsqpWorkspace"]
 
 #: What the workspace calls on ``OSQP._solver``, osqp 1.x's compiled ``OSQPSolver``.
 _EXTENSION_METHODS = (
@@ -56,6 +56,31 @@ _EXTENSION_METHODS = (
 
 #: OSQP's infinity: bounds beyond it are clamped to it (as ``OSQP.update`` does).
 _OSQP_INFTY = float(osqp.constant("OSQP_INFTY"))
+#: The public name of OSQP's infinity (the compiled QP build clamps to it too).
+OSQP_INFTY = _OSQP_INFTY
+_SOLVED = osqp.SolverStatus.OSQP_SOLVED
+
+
+class OsqpResult(NamedTuple):
+    """What :meth:`OsqpWorkspace.solve_data` returns.
+
+    Attributes:
+        found: OSQP's status is ``OSQP_SOLVED``.
+        x: The primal solution (a copy).
+        y: The dual solution, one per row of ``A_osqp`` (a copy).
+        status: OSQP's status text.
+        iterations: OSQP's iterations.
+        primal_residual: OSQP's primal residual.
+        dual_residual: OSQP's dual residual.
+    """
+
+    found: bool
+    x: NDArray[np.float64]
+    y: NDArray[np.float64]
+    status: str
+    iterations: int
+    primal_residual: float
+    dual_residual: float
 
 
 def _dense_csc(matrix: NDArray[np.float64]) -> spa.csc_matrix:
@@ -114,6 +139,7 @@ class OsqpWorkspace:
             np.empty(0, np.intp),
             np.empty(0, np.intp),
         )
+        self._dims: tuple[int, int] | None = None
         self._last_solved: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
         self._restart = False
 
@@ -127,6 +153,7 @@ class OsqpWorkspace:
         self._solver = None
         self._extension = None
         self._shape = None
+        self._dims = None
         self._last_solved = None
         self._restart = False
 
@@ -170,43 +197,79 @@ class OsqpWorkspace:
         np.clip(upper, -_OSQP_INFTY, _OSQP_INFTY, out=upper)
         rows, cols = self._triangle
         p_upper[:] = np.asarray(p_mat)[rows, cols]
-        if not math.isfinite(
-            float(p_upper.sum() + q.sum() + a_osqp.sum() + lower.sum() + upper.sum())
+        result = self.solve_data(p_upper, q, a_osqp.ravel(order="F"), lower, upper)
+        solution = qpsolvers.Solution(problem)
+        solution.found = result.found
+        solution.x = result.x
+        solution.z = result.y[:n_ineq]
+        solution.y = result.y[n_ineq:end_eq]
+        solution.z_box = result.y[end_eq:]
+        solution.extras = {
+            "status": result.status,
+            "iterations": result.iterations,
+            "primal_residual": result.primal_residual,
+            "dual_residual": result.dual_residual,
+        }
+        return solution
+
+    def solve_data(
+        self,
+        p_upper: NDArray[np.float64],
+        q: NDArray[np.float64],
+        a_values: NDArray[np.float64],
+        lower: NDArray[np.float64],
+        upper: NDArray[np.float64],
+        *,
+        checked: bool = False,
+    ) -> OsqpResult:
+        """Solve from OSQP's own arrays, warm-started from the previous solution.
+
+        The arrays are those :meth:`solve` builds from a problem; the compiled QP build
+        (:mod:`controllers.qp.compiled_build`) writes them directly. The first call sets
+        OSQP up with them; every later call must have the same ``n`` and ``m``.
+
+        Args:
+            p_upper: The upper triangle of ``P``, column by column (``n (n + 1) / 2``).
+            q: The cost's linear term (``n``).
+            a_values: The dense ``A_osqp`` (``m × n``), column by column.
+            lower: ``l`` (``m``), already clamped to ``±OSQP_INFTY``.
+            upper: ``u`` (``m``), likewise.
+            checked: The caller has checked that the arrays are finite (skips the check).
+
+        Raises:
+            ValueError: ``n`` or ``m`` differ from the workspace's, or the data are not
+                finite (NaN anywhere, ±∞ in ``P``, ``q`` or ``A``).
+        """
+        n, m = q.shape[0], lower.shape[0]
+        if self._dims is not None and (n, m) != self._dims:
+            raise ValueError(
+                f"OsqpWorkspace was set up for (variables, rows) = {self._dims}, got "
+                f"{(n, m)}: use one workspace per problem shape"
+            )
+        if not checked and not math.isfinite(
+            float(p_upper.sum() + q.sum() + a_values.sum() + lower.sum() + upper.sum())
         ):
             raise ValueError("the QP's data are not finite (NaN, or ±∞ in P, q, G or A)")
         try:
             if self._solver is None:
-                self._setup(q)
+                self._setup(p_upper, q, a_values, lower, upper)
                 info, x, y = self._solve_public()
             elif self._extension is not None:
-                info, x, y = self._update_and_solve_extension(
-                    q, lower, upper, p_upper, a_osqp.ravel(order="F")
-                )
+                info, x, y = self._update_and_solve_extension(q, lower, upper, p_upper, a_values)
             else:
-                self._solver.update(q=q, l=lower, u=upper, Px=p_upper, Ax=a_osqp.ravel(order="F"))
+                self._solver.update(q=q, l=lower, u=upper, Px=p_upper, Ax=a_values)
                 if self._restart:
                     self._warm_start_from_last_solved()
                 info, x, y = self._solve_public()
         except Exception:
             self.reset()
             raise
-        solution = qpsolvers.Solution(problem)
-        solution.found = info.status_val == osqp.SolverStatus.OSQP_SOLVED
-        solution.x = np.array(x)
-        y = np.array(y)
-        solution.z = y[:n_ineq]
-        solution.y = y[n_ineq:end_eq]
-        solution.z_box = y[end_eq:]
-        solution.extras = {
-            "status": info.status,
-            "iterations": info.iter,
-            "primal_residual": info.prim_res,
-            "dual_residual": info.dual_res,
-        }
-        if solution.found:
-            self._last_solved = (solution.x, y)
-        self._restart = not solution.found
-        return solution
+        found = info.status_val == _SOLVED
+        x, y = np.array(x), np.array(y)
+        if found:
+            self._last_solved = (x, y)
+        self._restart = not found
+        return OsqpResult(found, x, y, info.status, info.iter, info.prim_res, info.dual_res)
 
     def _solve_public(self) -> tuple[Any, NDArray[np.float64], NDArray[np.float64]]:
         result = self._solver.solve(raise_error=False)  # type: ignore[union-attr]
@@ -243,16 +306,25 @@ class OsqpWorkspace:
         self._triangle = _upper_indices(n)
         self._p_upper = np.empty(self._triangle[0].size)
 
-    def _setup(self, q: NDArray[np.float64]) -> None:
-        n = q.shape[0]
-        rows = self._triangle[0]
+    def _setup(
+        self,
+        p_upper: NDArray[np.float64],
+        q: NDArray[np.float64],
+        a_values: NDArray[np.float64],
+        lower: NDArray[np.float64],
+        upper: NDArray[np.float64],
+    ) -> None:
+        n, m = q.shape[0], lower.shape[0]
+        rows, _ = _upper_indices(n)
         p_csc = spa.csc_matrix(
-            (self._p_upper.copy(), rows, np.concatenate([[0], np.cumsum(np.arange(1, n + 1))])),
+            (np.array(p_upper), rows, np.concatenate([[0], np.cumsum(np.arange(1, n + 1))])),
             shape=(n, n),
         )
+        a_csc = _dense_csc(np.reshape(a_values, (m, n), order="F"))
         solver = osqp.OSQP()
-        solver.setup(p_csc, q, _dense_csc(self._a_osqp), self._lower, self._upper, **self.settings)
+        solver.setup(p_csc, np.array(q), a_csc, np.array(lower), np.array(upper), **self.settings)
         self._solver = solver
+        self._dims = (n, m)
         self._extension = None
         if self.use_extension:
             extension = getattr(solver, "_solver", None)

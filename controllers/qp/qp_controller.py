@@ -17,6 +17,19 @@ sends OSQP through qpsolvers like the others). Every other backend (``solver="da
 ``"proxqp"``, ``"clarabel"``, …) goes through :func:`qpsolvers.solve_problem`, warm
 started with the previous torques as ``initvals``.
 
+**Where the matrices are built** (issue #17). By default the compiled kernel builds the
+QP (:mod:`controllers.qp.compiled_build`: ``rnea``, ``crba``, both factorisations, the
+condensation) and writes the condensed problem straight into OSQP's arrays
+(:meth:`OsqpWorkspace.solve_data <controllers.qp.osqp_workspace.OsqpWorkspace.solve_data>`),
+and evaluates the solution in the same place: a step took ~160 µs with the Python build
+(~40 of them in numpy calls of 1–3 µs each) and takes ~65 µs, of which ~42 are OSQP's own
+update and solve. It is checked against :meth:`QpFormulation.build_state
+<controllers.qp.qp_formulation.QpFormulation.build_state>` when made (one per model); if
+the check fails, or without the kernel, or with ``QpSettings(matrix_build="python")``,
+the Python build runs. The relaxed retry (below) is built in Python either way: it is
+rare, and it keeps one code path for it. Another backend gets a :class:`qpsolvers.Problem`
+of the compiled arrays.
+
 **Tolerance.** OSQP stops when every row's residual is below ``ε_abs + ε_rel
 max(‖A_osqp x‖∞, ‖z‖∞)`` (and the cost gradient's likewise). With ``ε_rel = 0`` and
 ``ε_abs = 10⁻⁶`` (:data:`SOLVER_SETTINGS`) each constraint holds to 10⁻⁶ in its own
@@ -86,12 +99,14 @@ import pandas as pd
 import qpsolvers
 from numpy.typing import NDArray
 
+from controllers.qp.compiled_build import BUILD_OK, CompiledQpBuild
 from controllers.qp.osqp_workspace import OsqpWorkspace
 from controllers.qp.qp_formulation import COP_ROWS, BalanceQp, QpFormulation
 from controllers.qp.qp_settings import QpSettings
 from rmp_pin.controller import Command, Controller, Observation
+from rmp_pin.dynamics import kernel
 from rmp_pin.exceptions import SimulationError
-from rmp_pin.person.model import V_HIP
+from rmp_pin.person.model import V_HIP, RmpModel
 from rmp_pin.person.parameters import RmpParameters
 from rmp_pin.person.planar_rmp_model import PlanarRmpModel
 
@@ -123,6 +138,30 @@ STEP_LOG_COLUMNS: dict[str, str] = {
     "solve_status": "string",
     "solve_time_us": "float64",
 }
+
+
+def _state_of(
+    observation: Observation,
+) -> tuple[
+    RmpModel,
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+]:
+    """The arguments of ``QpFormulation.build_state`` but the COP, from an observation."""
+    deck = observation.deck
+    return (
+        observation.rmp,
+        deck.position_foot_in_world,
+        deck.rotation_foot_to_world,
+        deck.velocity_foot_local,
+        deck.acceleration_foot_local,
+        observation.q_person,
+        observation.v_person,
+    )
 
 
 def solver_settings(solver: str) -> dict[str, Any]:
@@ -174,6 +213,10 @@ class QpBalanceController(Controller):
         self._log: list[tuple[float, bool, str, str, float]] = []
         self._tau: NDArray[np.float64] | None = None
         self._x: NDArray[np.float64] | None = None
+        #: The compiled build of the last model stepped, or ``None`` (Python build).
+        self._compiled: tuple[RmpModel, CompiledQpBuild | None] | None = None
+        #: The last solution of :meth:`_solve_compiled` and its evaluation.
+        self._evaluated: tuple[NDArray[np.float64], tuple[float, ...]] | None = None
 
     def reset(self) -> None:
         """Forget the warm start and the held command (the counts and the log stay).
@@ -227,6 +270,52 @@ class QpBalanceController(Controller):
         )
         if violation > self.settings.feasibility_tolerance:
             return None, "inaccurate"
+        return x, "ok"
+
+    def _compiled_build(self, rmp: RmpModel) -> CompiledQpBuild | None:
+        """The compiled build for ``rmp`` (made and checked on first use), or ``None``.
+
+        ``None`` with ``QpSettings(matrix_build="python")``, without the kernel, or if
+        the build fails its check against the Python one (said once, as a warning).
+        """
+        cached = self._compiled
+        if cached is not None and cached[0] is rmp:
+            return cached[1]
+        build = None
+        if self.settings.matrix_build == "compiled" and kernel.available():
+            try:
+                build = CompiledQpBuild(self.formulation, rmp)
+            except SimulationError as error:
+                LOGGER.warning("QP matrices built in Python: %s", error)
+        self._compiled = (rmp, build)
+        return build
+
+    def _solve_compiled(self, compiled: CompiledQpBuild) -> tuple[NDArray[np.float64] | None, str]:
+        """:meth:`_solve` of the compiled build's problem.
+
+        OSQP's arrays go straight to the workspace; another backend gets a
+        :class:`qpsolvers.Problem` of them.
+        """
+        if not self._use_workspace:
+            return self._solve(compiled.problem())
+        try:
+            result = self._workspace(True).solve_data(
+                compiled.p_upper,
+                compiled.gradient,
+                compiled.a_full,
+                compiled.lower_full,
+                compiled.upper_full,
+                checked=True,
+            )
+        except Exception as error:
+            return None, f"error: {type(error).__name__}: {error}"
+        x = result.x
+        if not result.found or not np.isfinite(x).all():
+            return None, "failed"
+        evaluation = compiled.evaluate(x)
+        if evaluation[0] > self.settings.feasibility_tolerance:
+            return None, "inaccurate"
+        self._evaluated = (x, evaluation)
         return x, "ok"
 
     def _solve_relaxed(
@@ -306,43 +395,59 @@ class QpBalanceController(Controller):
             )
         self.step_count += 1
         info: dict[str, float | str] = {}
-        qp = None
+        qp = compiled = cop_des = None
         try:
-            qp = self.formulation.build(observation)
-            problem = qp.condensed_problem()
-        except (np.linalg.LinAlgError, ValueError) as error:
-            tau, status = None, f"error: {error}"
-            detail = status
-        else:
-            tau, status = self._solve(problem)
+            cop_des = self.formulation.cop_desired(observation)
+            compiled = self._compiled_build(observation.rmp)
+            if compiled is not None and compiled.build(observation, cop_des) != BUILD_OK:
+                compiled = None  # the Python build raises, or the workspace refuses, alike
+            if compiled is not None:
+                tau, status = self._solve_compiled(compiled)
+            else:
+                qp = self.formulation.build_state(*_state_of(observation), cop_des)
+                tau, status = self._solve(qp.condensed_problem())
             if tau is None:
+                if qp is None:  # the relaxed retry (rare) is built in Python
+                    qp = self.formulation.build_state(*_state_of(observation), cop_des)
                 tau, detail = self._solve_relaxed(observation, qp, status.split(":")[0])
                 if tau is not None:
                     status = "relaxed"
+        except (np.linalg.LinAlgError, ValueError) as error:
+            tau, status = None, f"error: {error}"
+            detail = status
         fallback = tau is None
         cop_active = False
         strategy = "ankle"
-        if tau is None or qp is None:
+        if tau is None or (qp is None and compiled is None):
             tau = self._fallback(observation, detail, qp)
         else:
             self._consecutive_failures = 0
             self._x = tau
             self._tau = tau
-            z = qp.z_of(tau)
-            margin = qp.inequality_bound[COP_ROWS] - qp.inequality_matrix[COP_ROWS] @ z
-            f_z = max(float(z[11]), 1e-9)
-            cop_active = bool(np.min(margin) / f_z <= self.settings.active_tolerance_m)
-            hip_departure = float(np.linalg.norm(z[V_HIP] - qp.hip_acceleration_lock))
+            if compiled is not None:
+                evaluated = self._evaluated
+                evaluation = (
+                    evaluated[1]
+                    if evaluated is not None and evaluated[0] is tau
+                    else compiled.evaluate(tau)
+                )
+                _, margin_over_fz, f_z, hip_departure, cop_x, cop_y = evaluation
+            else:
+                assert qp is not None
+                z = qp.z_of(tau)
+                margin = qp.inequality_bound[COP_ROWS] - qp.inequality_matrix[COP_ROWS] @ z
+                f_z = max(float(z[11]), 1e-9)
+                margin_over_fz = float(np.min(margin)) / f_z
+                hip_departure = float(np.linalg.norm(z[V_HIP] - qp.hip_acceleration_lock))
+                cop_x, cop_y = -float(z[13]) / f_z, float(z[12]) / f_z
+            cop_active = margin_over_fz <= self.settings.active_tolerance_m
             hip_used = hip_departure > self.settings.hip_use_threshold_radps2
             if cop_active and self.settings.use_hip and hip_used:
                 strategy = "ankle_hip"
-            cop = np.array([-z[13] / f_z, z[12] / f_z])
-            info.update(
-                cop_x_m=float(cop[0]), cop_y_m=float(cop[1]), hip_departure_radps2=hip_departure
-            )
-        if qp is not None:
-            info["cop_desired_x_m"] = float(qp.cop_desired_in_foot[0])
-            info["cop_desired_y_m"] = float(qp.cop_desired_in_foot[1])
+            info.update(cop_x_m=cop_x, cop_y_m=cop_y, hip_departure_radps2=hip_departure)
+        if cop_des is not None and (qp is not None or compiled is not None):
+            info["cop_desired_x_m"] = float(cop_des[0])
+            info["cop_desired_y_m"] = float(cop_des[1])
         self.cop_active_count += int(cop_active)
         elapsed_us = (time.perf_counter() - start) * 1e6
         solve_status = status.split(":")[0]
@@ -363,12 +468,25 @@ class QpBalanceController(Controller):
         frame = pd.DataFrame(self._log, columns=list(STEP_LOG_COLUMNS))
         return frame.astype(STEP_LOG_COLUMNS)
 
+    def matrix_build_used(self) -> str:
+        """Where the last model stepped had its matrices built: "compiled" or "python".
+
+        Before any step, where they will be built ("compiled" if the setting asks for it
+        and the kernel is available).
+        """
+        if self._compiled is None:
+            compiled = self.settings.matrix_build == "compiled" and kernel.available()
+        else:
+            compiled = self._compiled[1] is not None
+        return "compiled" if compiled else "python"
+
     def describe(self) -> dict[str, object]:
         """Name, solver, weights, limits, gains, and the counts of this instance."""
         return {
             "name": self.name,
             "solver": self.settings.solver,
             "solver_interface": "osqp workspace" if self._use_workspace else "qpsolvers",
+            "matrix_build": self.matrix_build_used(),
             "use_hip": self.settings.use_hip,
             "weights": dataclasses.asdict(self.settings.weights),
             "limits": dataclasses.asdict(self.settings.limits),

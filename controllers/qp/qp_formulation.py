@@ -125,6 +125,7 @@ from rmp_pin.person.model import (
     V_HIP,
     V_LEG,
     V_MASSES,
+    RmpModel,
 )
 from rmp_pin.person.parameters import RmpParameters
 
@@ -502,18 +503,48 @@ class QpFormulation:
             numpy.linalg.LinAlgError: The mass matrix is not positive definite or the
                 reference strategy's equations are singular (the controller catches it).
         """
-        rmp = observation.rmp
-        model, data = rmp.model, rmp.data
         deck = observation.deck
-        q_p, v_p = observation.q_person, observation.v_person
+        return self.build_state(
+            observation.rmp,
+            deck.position_foot_in_world,
+            deck.rotation_foot_to_world,
+            deck.velocity_foot_local,
+            deck.acceleration_foot_local,
+            observation.q_person,
+            observation.v_person,
+            self.cop_desired(observation),
+        )
+
+    def build_state(
+        self,
+        rmp: RmpModel,
+        position_foot_in_world: NDArray[np.float64],
+        rotation_foot_to_world: NDArray[np.float64],
+        velocity_foot_local: NDArray[np.float64],
+        acceleration_foot_local: NDArray[np.float64],
+        q_p: NDArray[np.float64],
+        v_p: NDArray[np.float64],
+        cop_des: NDArray[np.float64],
+    ) -> BalanceQp:
+        """The QP of a state, as :meth:`build` reads it from an observation.
+
+        The state: the deck's foot frame (pose in the world, local velocity and
+        acceleration ``[linear, angular]``), the person's ``(q, v)`` and eq. (4.1)'s COP
+        (not projected) [m]. The compiled build
+        (:mod:`controllers.qp.compiled_build`) is checked against this method.
+
+        Raises:
+            numpy.linalg.LinAlgError: As :meth:`build`.
+        """
+        model, data = rmp.model, rmp.data
         q = self._q
-        q[:3] = deck.position_foot_in_world
-        q[3:NQ_DECK] = pin.Quaternion(deck.rotation_foot_to_world).coeffs()
+        q[:3] = position_foot_in_world
+        q[3:NQ_DECK] = pin.Quaternion(rotation_foot_to_world).coeffs()
         q[NQ_DECK:] = q_p
         v = self._v
-        v[:NV_DECK] = deck.velocity_foot_local
+        v[:NV_DECK] = velocity_foot_local
         v[NV_DECK:] = v_p
-        self._a[:NV_DECK] = deck.acceleration_foot_local
+        self._a[:NV_DECK] = acceleration_foot_local
         bias = pin.rnea(model, data, q, v, self._a)
         mass = pin.crba(model, data, q)
         m_pp = mass[NV_DECK:, NV_DECK:]
@@ -546,7 +577,7 @@ class QpFormulation:
         )
 
         # Reference: the 9 × 9 system T1 τ* = r1 (module docstring).
-        cop_des = self.cop_desired(observation)
+        cop_des = np.array(cop_des, dtype=float)
         task = self._task
         task[REFERENCE_COP_X_ROW, W0 + 4], task[REFERENCE_COP_X_ROW, W0 + 2] = -1.0, -cop_des[0]
         task[REFERENCE_COP_Y_ROW, W0 + 3], task[REFERENCE_COP_Y_ROW, W0 + 2] = 1.0, -cop_des[1]

@@ -18,7 +18,10 @@ import qpsolvers
 from controllers.qp.qp_formulation import QpGains, QpLimits, QpWeights, check_fields
 from rmp_pin.exceptions import ParameterError
 
-__all__ = ["QpSettings", "check_solver"]
+__all__ = ["MATRIX_BUILDS", "QpSettings", "check_solver"]
+
+#: Where the QP's matrices are built (:attr:`QpSettings.matrix_build`).
+MATRIX_BUILDS = ("compiled", "python")
 
 
 def check_solver(solver: object, owner: str) -> str:
@@ -63,6 +66,11 @@ class QpSettings:
             (:mod:`controllers.qp.qp_controller`); ``False`` sends OSQP through
             qpsolvers, which sets it up again at every step (≈ 1 ms). Ignored for other
             solvers.
+        matrix_build: "compiled" (default): the QP's matrices are built by the compiled
+            kernel (:mod:`controllers.qp.compiled_build`, checked against the Python
+            build when made; the same problem to rounding, ~2× faster a step); "python":
+            by :meth:`~controllers.qp.qp_formulation.QpFormulation.build`. Without the
+            kernel (an install without a C++ compiler) the Python build is used.
         active_tolerance_m: COP distance to an edge below which the COP constraint
             counts as active [m].
         hip_use_threshold_radps2: Hip acceleration departure from the lock above which
@@ -86,6 +94,7 @@ class QpSettings:
     solver: str = "osqp"
     warm_start: bool = True
     osqp_workspace: bool = True
+    matrix_build: str = "compiled"
     active_tolerance_m: float = 5e-4
     hip_use_threshold_radps2: float = 0.5
     feasibility_tolerance: float = 1e-3
@@ -100,6 +109,10 @@ class QpSettings:
             if not isinstance(getattr(self, name), bool):
                 raise ParameterError(name, getattr(self, name), "True or False", owner)
         check_solver(self.solver, owner)
+        if self.matrix_build not in MATRIX_BUILDS:
+            raise ParameterError(
+                "matrix_build", self.matrix_build, " or ".join(map(repr, MATRIX_BUILDS)), owner
+            )
         check_fields(
             self,
             owner,

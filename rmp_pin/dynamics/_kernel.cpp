@@ -24,6 +24,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "_qp_build.hpp"
 #include "_twin.hpp"
 
 #include <cmath>
@@ -385,7 +386,7 @@ PYBIND11_MODULE(_rmp_pin_kernel, m) {
   m.doc() = "One control period of the RMP's dynamics in compiled code (see rmp_pin.dynamics.kernel).";
   m.attr("PINOCCHIO_VERSION") = PINOCCHIO_VERSION;
   // Bumped whenever this module's interface changes: rmp_pin.dynamics.kernel refuses another.
-  m.attr("INTERFACE_VERSION") = 4;
+  m.attr("INTERFACE_VERSION") = 5;
   m.attr("TWIN_COLUMNS") = Kernel::kTwinColumns;
   py::class_<twin::VmcTwin>(m, "VmcTwin")
       .def(py::init<const std::map<std::string, double>&>(), py::arg("parameters"))
@@ -429,6 +430,59 @@ PYBIND11_MODULE(_rmp_pin_kernel, m) {
       .def_readonly("icp_y", &twin::Event::icp_y)
       .def_readonly("cop_x", &twin::Event::cop_x)
       .def_readonly("cop_y", &twin::Event::cop_y);
+  using qp_build::QpBuilder;
+  py::class_<QpBuilder>(m, "QpBuilder")
+      .def(py::init([](const std::vector<JointSpec>& joints, const std::vector<MimicSpec>& mimics,
+                       const Eigen::Vector3d& gravity, const Vec& armature,
+                       const RowMatrix& inequality_matrix, const Vec& inequality_bound,
+                       const Vec& cost_diagonal, double regularisation, const Vec& lower,
+                       const Vec& upper, const std::vector<int>& fixed_rows,
+                       const RowMatrix& fixed_matrix, const Vec& q_min, const Vec& q_max,
+                       double hip_kp, double hip_kd, double leg_kp, double leg_kd,
+                       double mass_kp, double mass_kd, double leg_length_m, double horizon_s,
+                       const Eigen::Vector3d& setpoint_masses_m, bool use_hip,
+                       double osqp_infinity) {
+             const qp_build::Gains gains{hip_kp,       hip_kd,    leg_kp,
+                                         leg_kd,       mass_kp,   mass_kd,
+                                         leg_length_m, horizon_s, setpoint_masses_m,
+                                         use_hip};
+             return QpBuilder(build_model(joints, mimics, gravity, armature),
+                              inequality_matrix, inequality_bound, cost_diagonal,
+                              regularisation, lower, upper, fixed_rows, fixed_matrix, q_min,
+                              q_max, gains, osqp_infinity);
+           }),
+           py::arg("joints"), py::arg("mimics"), py::arg("gravity"), py::arg("armature"),
+           py::arg("inequality_matrix"), py::arg("inequality_bound"), py::arg("cost_diagonal"),
+           py::arg("regularisation"), py::arg("lower"), py::arg("upper"),
+           py::arg("fixed_rows"), py::arg("fixed_matrix"), py::arg("q_min"), py::arg("q_max"),
+           py::arg("hip_kp"), py::arg("hip_kd"), py::arg("leg_kp"), py::arg("leg_kd"),
+           py::arg("mass_kp"), py::arg("mass_kd"), py::arg("leg_length_m"),
+           py::arg("horizon_s"), py::arg("setpoint_masses_m"), py::arg("use_hip"),
+           py::arg("osqp_infinity"))
+      .def("build", &QpBuilder::build, py::arg("position_foot_in_world"),
+           py::arg("rotation_foot_to_world"), py::arg("velocity_foot_local"),
+           py::arg("acceleration_foot_local"), py::arg("q_person"), py::arg("v_person"),
+           py::arg("cop_desired_x"), py::arg("cop_desired_y"))
+      .def("evaluate", &QpBuilder::evaluate, py::arg("tau"))
+      // Views of the builder's buffers (read-only; overwritten by the next build).
+      .def("a_values", &QpBuilder::a_values, py::arg("joint_ranges"),
+           py::return_value_policy::reference_internal)
+      .def("osqp_lower", &QpBuilder::osqp_lower, py::arg("joint_ranges"),
+           py::return_value_policy::reference_internal)
+      .def("osqp_upper", &QpBuilder::osqp_upper, py::arg("joint_ranges"),
+           py::return_value_policy::reference_internal)
+      .def_property_readonly("p_upper", &QpBuilder::p_upper)
+      .def_property_readonly("gradient", &QpBuilder::gradient)
+      .def_property_readonly("hessian", &QpBuilder::hessian)
+      .def_property_readonly("inequality_matrix", &QpBuilder::inequality_matrix)
+      .def_property_readonly("inequality_bound", &QpBuilder::inequality_bound)
+      .def_property_readonly("selection", &QpBuilder::selection)
+      .def_property_readonly("offset", &QpBuilder::offset)
+      .def_property_readonly("inequality_bound_z", &QpBuilder::inequality_bound_z)
+      .def_property_readonly("tau_reference", &QpBuilder::tau_reference)
+      .def_property_readonly("hip_acceleration_lock", &QpBuilder::hip_acceleration_lock)
+      .def_property_readonly("lower", &QpBuilder::lower)
+      .def_property_readonly("upper", &QpBuilder::upper);
   py::class_<Kernel>(m, "Kernel")
       .def(py::init<const std::vector<JointSpec>&, const std::vector<MimicSpec>&,
                     const std::vector<JointSpec>&, const std::vector<MimicSpec>&,

@@ -29,7 +29,11 @@ ROOT = Path(__file__).resolve().parents[3]
 PACKAGES = ("rmp_pin", "controllers", "validation")
 #: Files in the packages that no install needs: the kernel's C++ source is compiled into
 #: the top-level extension ``_rmp_pin_kernel`` (setup.py) and not read at run time.
-NOT_SHIPPED = {Path("rmp_pin/dynamics/_kernel.cpp"), Path("rmp_pin/dynamics/_twin.hpp")}
+NOT_SHIPPED = {
+    Path("rmp_pin/dynamics/_kernel.cpp"),
+    Path("rmp_pin/dynamics/_twin.hpp"),
+    Path("rmp_pin/dynamics/_qp_build.hpp"),
+}
 ASSET_NAMES = ("player.js", "caption.css")
 
 
