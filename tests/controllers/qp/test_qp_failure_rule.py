@@ -12,9 +12,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import qpsolvers
 
-from controllers.qp.osqp_workspace import OsqpWorkspace
+from controllers.qp.osqp_workspace import OsqpResult, OsqpWorkspace
 from controllers.qp.qp_controller import QpBalanceController
 from controllers.qp.qp_formulation import QpLimits
 from controllers.qp.qp_settings import QpSettings
@@ -61,9 +60,10 @@ def test_a_successful_solve_restarts_the_count_and_a_reset_does_not(
     rmp = RmpModel()
     controller = QpBalanceController(settings=QpSettings(max_consecutive_failures=3))
     observations = iter(_observations(rmp, still_deck, 12))
-    working = OsqpWorkspace.solve
+    # Both matrix builds end in solve_data (the Python one through solve).
+    working = OsqpWorkspace.solve_data
 
-    def broken(self: OsqpWorkspace, problem: qpsolvers.Problem) -> qpsolvers.Solution:
+    def broken(self: OsqpWorkspace, *args: object, **kwargs: object) -> OsqpResult:
         raise RuntimeError("backend crashed")
 
     def steps(count: int) -> list[str]:
@@ -72,11 +72,11 @@ def test_a_successful_solve_restarts_the_count_and_a_reset_does_not(
             for _ in range(count)
         ]
 
-    monkeypatch.setattr(OsqpWorkspace, "solve", broken)
+    monkeypatch.setattr(OsqpWorkspace, "solve_data", broken)
     assert steps(3) == ["error"] * 3  # three held commands are allowed ...
-    monkeypatch.setattr(OsqpWorkspace, "solve", working)
+    monkeypatch.setattr(OsqpWorkspace, "solve_data", working)
     assert steps(1) == ["ok"]  # ... and a success forgets them
-    monkeypatch.setattr(OsqpWorkspace, "solve", broken)
+    monkeypatch.setattr(OsqpWorkspace, "solve_data", broken)
     assert steps(2) == ["error"] * 2
     controller.reset()  # what the detector does after a fall: the solver is still broken
     assert steps(1) == ["error"]
@@ -89,10 +89,10 @@ def test_a_successful_solve_restarts_the_count_and_a_reset_does_not(
 def test_the_cli_exits_with_status_2_and_writes_nothing_when_the_solver_fails_at_every_step(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    def broken(self: OsqpWorkspace, problem: qpsolvers.Problem) -> qpsolvers.Solution:
+    def broken(self: OsqpWorkspace, *args: object, **kwargs: object) -> OsqpResult:
         raise RuntimeError("backend crashed")
 
-    monkeypatch.setattr(OsqpWorkspace, "solve", broken)
+    monkeypatch.setattr(OsqpWorkspace, "solve_data", broken)
     out = tmp_path / "trial"
     argv = ["simulate", "--deck", "regular", "--model", "rmp", "--controller", "qp"]
     status = main([*argv, "--duration", "3", "--out", str(out), "--no-progress"])
