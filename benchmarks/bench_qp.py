@@ -6,9 +6,12 @@ Run ``python benchmarks/bench_qp.py [--duration 300] [--stance-deg 0]``.
    built-in regular deck are recorded once; each route then runs the whole controller
    step (build the QP from the observation, solve, read the result) on them,
    warm-started as in a trial. The routes: ``osqp-workspace`` (the default: one
-   persistent OSQP workspace updated in place, :mod:`controllers.qp.osqp_workspace`) and
-   every installed qpsolvers backend by name, ``osqp`` included (a new OSQP workspace at
-   every step). Reported: median and mean of the step, and the solve alone.
+   persistent OSQP workspace updated in place, :mod:`controllers.qp.osqp_workspace`, fed
+   by the compiled matrix build, :mod:`controllers.qp.compiled_build`),
+   ``osqp-workspace-pybuild`` (the same with the matrices built in Python) and every
+   installed qpsolvers backend by name, ``osqp`` included (a new OSQP workspace at every
+   step), each with the compiled build. Reported: median and mean of the step, and the
+   solve alone (the same for the first two: the build is not in it).
 2. **A trial with the QP controller** with the default route and with the fastest one,
    against the same trial with the joint PD hold (the simulation loop's own cost):
    multiple of real time by wall clock and by this process's CPU time
@@ -39,18 +42,23 @@ from rmp_pin.simulation import simulate
 
 #: The default route's name in the tables.
 DEFAULT_ROUTE = "osqp-workspace"
+#: The default route with the QP's matrices built in Python (before issue #17).
+PYTHON_BUILD_ROUTE = "osqp-workspace-pybuild"
 
 
 def make_controller(route: str) -> QpBalanceController:
-    """The controller of a route: ``osqp-workspace`` or a qpsolvers backend's name."""
+    """The controller of a route: ``osqp-workspace`` (the default: the compiled matrix
+    build), ``osqp-workspace-pybuild`` or a qpsolvers backend's name (compiled build)."""
     if route == DEFAULT_ROUTE:
         return QpBalanceController()
+    if route == PYTHON_BUILD_ROUTE:
+        return QpBalanceController(settings=QpSettings(matrix_build="python"))
     return QpBalanceController(settings=QpSettings(solver=route, osqp_workspace=False))
 
 
 def routes() -> list[str]:
-    """The default route, then every installed qpsolvers backend."""
-    return [DEFAULT_ROUTE, *qpsolvers.available_solvers]
+    """The default route, it with the Python build, then every installed qpsolvers backend."""
+    return [DEFAULT_ROUTE, PYTHON_BUILD_ROUTE, *qpsolvers.available_solvers]
 
 
 class _Recorder(QpBalanceController):
@@ -67,7 +75,7 @@ def _solver_of(
     route: str,
 ) -> Callable[[qpsolvers.Problem, np.ndarray | None], np.ndarray | None]:
     """Solve alone, warm-started as the controller does."""
-    if route == DEFAULT_ROUTE:
+    if route in (DEFAULT_ROUTE, PYTHON_BUILD_ROUTE):
         workspace = OsqpWorkspace({**solver_settings("osqp"), "warm_starting": True})
         return lambda problem, x: workspace.solve(problem).x
     settings = solver_settings(route)

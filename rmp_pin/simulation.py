@@ -99,7 +99,8 @@ class SimulationSettings:
             faster); otherwise, and with ``"python"``, they run in Python
             (:mod:`rmp_pin.dynamics.deck_dynamics`, :mod:`rmp_pin.dynamics.integrators`).
             An install without the kernel (no C++ compiler) runs the Python route and
-            says so once (:func:`rmp_pin.dynamics.kernel.python_route_notice`).
+            says so once (:func:`rmp_pin.dynamics.kernel.python_route_notice`); a
+            trial's metadata says which ran (``settings.dynamics_used``).
         chunk_ticks: Control instants per chunk (default 32 768, 327.68 s at 100 Hz): the
             deck is sampled and the rows handed on a chunk at a time, so that memory does
             not grow with the trial. The trial does not depend on it (the deck samples
@@ -397,7 +398,8 @@ def simulate(
         "controller": controller.describe(),
         "detector": detector.describe() if detector is not None else None,
         "deck": deck_motion.describe(),
-        "settings": settings.describe(),
+        # What ran, beside what was asked: without the kernel "compiled" runs "python".
+        "settings": {**settings.describe(), "dynamics_used": route.name},
         "start_s": t0,
         "duration_s": n_ticks * period,
         "requested_duration_s": duration_s,

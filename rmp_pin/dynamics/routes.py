@@ -45,6 +45,9 @@ class DynamicsRoute(abc.ABC):
         period: Control period [s].
     """
 
+    #: The route's name in a trial's metadata (``settings.dynamics_used``).
+    name: str = "route"
+
     def __init__(self, rmp: RmpModel, sampler: DeckSampler, period: float) -> None:
         self.rmp = rmp
         self.sampler = sampler
@@ -98,6 +101,8 @@ class PythonDynamicsRoute(DynamicsRoute):
         integrator: Between control instants.
         disturbance: Extra generalised force added to the command, or ``None``.
     """
+
+    name = "python"
 
     def __init__(
         self,
@@ -172,6 +177,8 @@ class CompiledDynamicsRoute(DynamicsRoute):
         kernel: The model's kernel (:func:`~rmp_pin.dynamics.kernel.compiled_dynamics`).
         rk4_steps_per_period: RK4 steps per control period.
     """
+
+    name = "compiled"
 
     def __init__(
         self,

@@ -39,7 +39,7 @@ from validation.studies.operability import (
 )
 from validation.studies.operability_criteria import load_criteria, read_toml
 from validation.studies.operability_report import write_reports
-from validation.studies.sweep import parse_axis
+from validation.studies.sweep import check_scheduler, parse_axis
 from validation.studies.workers import sigterm_as_interrupt
 
 NAME = "operability"
@@ -258,6 +258,8 @@ def run(args: argparse.Namespace) -> int:
             flag.get(error.field, error.field), error.value, error.allowed
         ) from None
     workers = args.workers if args.workers is not None else (os.cpu_count() or 1)
+    if args.scheduler is not None and any(c.needs_trials for c in criteria):
+        check_scheduler(args.scheduler)  # unreachable: refused before the folder is claimed
     claim_output_folder(args.out, OPERABILITY_OWNER)
     with sigterm_as_interrupt():
         assessment = assess(study, args.out, workers=workers, scheduler=args.scheduler)

@@ -32,7 +32,7 @@ from rmp_pin.person.population import THESIS_PERSON
 from validation.cli.flag_types import integer, number, numbers_in_range, quantity
 from validation.cli.person_options import add_person_argument, person_from_args
 from validation.studies import sensitivity as study
-from validation.studies.sweep import MAX_TASKS, check_task_count
+from validation.studies.sweep import MAX_TASKS, check_scheduler, check_task_count
 from validation.studies.workers import sigterm_as_interrupt
 
 NAME = "sensitivity"
@@ -132,6 +132,8 @@ def run(args: argparse.Namespace) -> int:
     tasks = study.tasks_of(design, scenario)
     check_task_count({"trials": len(tasks)}, args.max_tasks)
     workers = args.workers if args.workers is not None else (os.cpu_count() or 1)
+    if args.scheduler is not None:
+        check_scheduler(args.scheduler)  # an unreachable address fails before any work
     with sigterm_as_interrupt():
         rows = study.run_tasks(
             tasks, out, workers=workers, scheduler=args.scheduler, progress=not args.no_progress

@@ -39,6 +39,7 @@ from validation.studies.sweep import (
     SWEEP_MODELS,
     SWEEP_OWNER,
     axis_size,
+    check_scheduler,
     check_task_count,
     parse_axis,
     run_sweep,
@@ -209,6 +210,8 @@ def run(args: argparse.Namespace) -> int:
     for model in sorted({m for m in models if m != "graham"}):
         make_setup(model, args.controller)  # a bad controller fails here, not in each task
     workers = args.workers if args.workers is not None else (os.cpu_count() or 1)
+    if args.scheduler is not None:
+        check_scheduler(args.scheduler)  # an unreachable address fails before any work
     with sigterm_as_interrupt():
         outcome = run_sweep(
             tasks,

@@ -571,6 +571,39 @@ def _guarded(job: tuple[Callable[[Any], dict[str, object]], Any]) -> _Outcome:
         return None, f"{type(error).__name__}: {error}"
 
 
+#: How long :func:`check_scheduler` waits for a scheduler to answer [s].
+SCHEDULER_CHECK_TIMEOUT_S = 10.0
+
+
+def check_scheduler(scheduler: str, flag: str = "--scheduler") -> None:
+    """Connect to the Dask scheduler at ``scheduler`` once, and disconnect.
+
+    The commands call it before they claim their output folder or start any work, so
+    that a mistyped or unreachable address is refused at once (exit status 2, nothing
+    written) rather than after the study's first pass.
+
+    Raises:
+        ParameterError: ``distributed`` is not installed, or no scheduler answered
+            within :data:`SCHEDULER_CHECK_TIMEOUT_S`; naming ``flag``.
+    """
+    try:
+        from distributed import Client
+    except ModuleNotFoundError as error:  # pragma: no cover - the test extra has it
+        raise ParameterError(
+            flag, scheduler, "dask distributed installed: pip install rmp-pin[dask]"
+        ) from error
+    try:
+        client = Client(scheduler, timeout=SCHEDULER_CHECK_TIMEOUT_S)
+    except (OSError, TimeoutError, ValueError, TypeError) as error:
+        raise ParameterError(
+            flag,
+            scheduler,
+            f"the address of a reachable Dask scheduler, e.g. tcp://host:8786 (none "
+            f"answered within {SCHEDULER_CHECK_TIMEOUT_S:g} s: {error})",
+        ) from error
+    client.close()
+
+
 def dask_results(
     jobs: Sequence[tuple[Any, Any]], scheduler: str
 ) -> Iterator[tuple[int, _Outcome]]:
@@ -714,6 +747,7 @@ __all__ = [
     "SweepOutcome",
     "SweepTask",
     "axis_size",
+    "check_scheduler",
     "check_task_count",
     "merge_task_files",
     "parse_axis",

@@ -132,6 +132,8 @@ def test_a_300_s_trial_predicts_the_same_miis_through_either_route():
     python, compiled = _both_routes(deck, 300.0, detect=True)
     assert python.metadata["settings"]["dynamics"] == "python"
     assert compiled.metadata["settings"]["dynamics"] == "compiled"
+    assert python.metadata["settings"]["dynamics_used"] == "python"
+    assert compiled.metadata["settings"]["dynamics_used"] == "compiled"
     events = python.events
     assert len(events[events.kind == "mii"]) >= 5  # a trial with something to predict
     assert events.time_s.tolist() == compiled.events.time_s.tolist()
@@ -277,6 +279,9 @@ def test_without_the_kernel_a_default_trial_runs_in_python_and_says_so_in_one_li
     )
     for trial in trials:
         assert trial.timeseries.equals(python.timeseries)
+        # The metadata say what ran, beside what was asked.
+        assert trial.metadata["settings"]["dynamics"] == "compiled"
+        assert trial.metadata["settings"]["dynamics_used"] == "python"
     notices = [r.getMessage() for r in caplog.records if r.name == "rmp_pin.dynamics.kernel"]
     assert len(notices) == 1
     assert "\n" not in notices[0]
