@@ -136,9 +136,9 @@ def main() -> None:
     logging.getLogger("controllers.qp.qp_controller").setLevel(logging.ERROR)
     deck = DeckMotion.from_stance_deg(RegularWaveShipMotion(), args.stance_deg)
     figures = per_step(deck)
-    print("route            median µs/step   mean µs/step   median µs solve only")
+    print(f"{'route':22s}  median µs/step   mean µs/step   median µs solve only")
     for route, (median, mean, solve) in sorted(figures.items(), key=lambda kv: kv[1][0]):
-        print(f"{route:15s}  {median:14.0f}   {mean:12.0f}   {solve:20.0f}")
+        print(f"{route:22s}  {median:14.0f}   {mean:12.0f}   {solve:20.0f}")
     fastest = min(figures, key=lambda s: figures[s][0])
     print(
         f"fastest route: {fastest}; default ({DEFAULT_ROUTE}) / qpsolvers osqp: "

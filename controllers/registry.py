@@ -27,13 +27,23 @@ from collections.abc import Mapping
 from types import MappingProxyType
 
 from controllers.joint_pd import pd_setup
-from controllers.qp.setups import qp_setup
 from controllers.setup import MODEL_NAMES, PLANAR_MODEL, Setup, SetupFactory
 from controllers.vmc.setups import vmc_setup
 from rmp_pin.exceptions import ParameterError
 from rmp_pin.person.parameters import RmpParameters
 
 __all__ = ["MODEL_NAMES", "SETUP_FACTORIES", "Setup", "make_setup", "model_parameters"]
+
+def qp_setup(model: str, parameters: RmpParameters) -> Setup:
+    """:func:`controllers.qp.setups.qp_setup`, imported on first use.
+
+    The QP brings qpsolvers, OSQP and scipy.sparse (~0.15 s to import): a process that
+    runs only VMC trials (the demo's workers, a sweep's) does not pay for them.
+    """
+    from controllers.qp.setups import qp_setup as setup_of
+
+    return setup_of(model, parameters)
+
 
 SETUP_FACTORIES: Mapping[str, SetupFactory] = MappingProxyType(
     {"vmc": vmc_setup, "qp": qp_setup, "pd": pd_setup}

@@ -58,12 +58,11 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass, field, replace
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike, NDArray
-from scipy.interpolate import CubicSpline
 from scipy.spatial.transform import Rotation
 
 from rmp_pin.constants import STANDARD_GRAVITY_MPS2
@@ -98,6 +97,7 @@ from rmp_pin.motion.recorded_ship_motion import (
     _numeric_column,
     _Options,
     _Where,
+    cubic_spline,
 )
 from rmp_pin.motion.ship_motion import (
     ANGULAR_DOFS,
@@ -119,6 +119,9 @@ vertical acceleration is zero, so a mean far from ``g`` is a unit or sign mistak
 
 _NED_BODY_SIGN = np.array([1.0, -1.0, -1.0])
 _OWNER = "ImuShipMotion"
+
+if TYPE_CHECKING:
+    from scipy.interpolate import CubicSpline
 
 
 def _columns_by_axis(
@@ -308,13 +311,13 @@ class ImuShipMotion(SampledRecord, ShipMotion):
         object.__setattr__(self, "time_s", t)
         if self.n_samples == 0:
             object.__setattr__(self, "n_samples", int(t.shape[0]))
-        object.__setattr__(self, "_angles", CubicSpline(t, self.angles_rad, axis=0))
+        object.__setattr__(self, "_angles", cubic_spline(t, self.angles_rad, axis=0))
         rates = self.angular_velocity_in_ship
         object.__setattr__(
-            self, "_rates", None if rates is None else CubicSpline(t, rates, axis=0)
+            self, "_rates", None if rates is None else cubic_spline(t, rates, axis=0)
         )
-        object.__setattr__(self, "_force", CubicSpline(t, self.specific_force_in_ship, axis=0))
-        object.__setattr__(self, "_display", CubicSpline(t, self._display_position(t), axis=0))
+        object.__setattr__(self, "_force", cubic_spline(t, self.specific_force_in_ship, axis=0))
+        object.__setattr__(self, "_display", cubic_spline(t, self._display_position(t), axis=0))
 
     # --- reading ------------------------------------------------------------------------
 
@@ -486,7 +489,7 @@ class ImuShipMotion(SampledRecord, ShipMotion):
         keep = freq >= DISPLAY_HIGHPASS_HZ
         gain[keep] = -1.0 / (2.0 * np.pi * freq[keep]) ** 2
         position = irfft(spectrum * gain[:, None], n=n, axis=0)
-        return np.asarray(CubicSpline(uniform, position, axis=0)(t))
+        return np.asarray(cubic_spline(uniform, position, axis=0)(t))
 
     def displacements(self, time_s: ArrayLike) -> ShipDisplacements:
         """Display only: the drift-free position of the ship origin and the angles.

@@ -91,13 +91,12 @@ import os
 import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, TypeAlias
+from typing import TYPE_CHECKING, Any, TypeAlias
 
 import numpy as np
 import pandas as pd
 import pyarrow as pa
 from numpy.typing import ArrayLike, NDArray
-from scipy.interpolate import CubicSpline
 
 from rmp_pin.atomic import atomic_path
 from rmp_pin.decimal_text import DECIMAL_SYNTAX, parse_decimal_cells
@@ -120,6 +119,21 @@ from rmp_pin.motion.ship_motion import (
     ShipMotion,
     _as_times,
 )
+
+if TYPE_CHECKING:
+    from scipy.interpolate import CubicSpline
+
+
+def cubic_spline(x: ArrayLike, y: ArrayLike, axis: int = 0) -> CubicSpline:
+    """``scipy.interpolate.CubicSpline(x, y, axis=axis)`` (not-a-knot ends), imported here.
+
+    ``scipy.interpolate`` takes ~0.4 s to import; every command and worker process that
+    reads no record would pay it at start-up.
+    """
+    from scipy.interpolate import CubicSpline
+
+    return CubicSpline(x, y, axis=axis)
+
 
 DEFAULT_LOWPASS_HZ: float = 1.0
 """Default low-pass cut-off [Hz]: 3× above the fastest ship motion (period 3 s)."""
@@ -564,7 +578,7 @@ def _lowpass(
         uniform = np.linspace(time_s[0], time_s[-1], max(n_grid, MIN_SAMPLES))
         mean_step = (uniform[-1] - uniform[0]) / (len(uniform) - 1)
         uniform = uniform[: int(np.searchsorted(uniform, time_s[keep - 1], side="right"))]
-        x = CubicSpline(time_s[:keep], x[:keep], axis=0)(uniform)
+        x = cubic_spline(time_s[:keep], x[:keep], axis=0)(uniform)
         time_s = uniform
         grid = f"uniform resample, dt = {mean_step:.6g} s"
     else:
@@ -657,7 +671,7 @@ def _derived_specific_force(
         point_acceleration,
     )
 
-    spline = CubicSpline(knots, position, axis=0)
+    spline = cubic_spline(knots, position, axis=0)
     angles, rates, accelerations = spline(knots)[:, 3:], spline(knots, 1), spline(knots, 2)
     rotation = euler_zyx_to_rotation(angles[:, 0], angles[:, 1], angles[:, 2])
     omega, omega_dot = euler_zyx_body_rates(angles, rates[:, 3:], accelerations[:, 3:])
@@ -782,7 +796,7 @@ class RecordedShipMotion(SampledRecord, ShipMotion):
         object.__setattr__(self, "position", position)
         if self.n_samples == 0:
             object.__setattr__(self, "n_samples", int(time_s.shape[0]))
-        object.__setattr__(self, "_spline", CubicSpline(time_s, position, axis=0))
+        object.__setattr__(self, "_spline", cubic_spline(time_s, position, axis=0))
 
     @classmethod
     def from_dataframe(

@@ -44,3 +44,28 @@ def test_a_named_command_does_not_import_the_other_commands_modules():
     assert "validation.cli.simulate" in loaded
     others = {f"validation.cli.{m}" for m in COMMAND_MODULES if m != "simulate"}
     assert not loaded & others
+
+
+def test_a_vmc_trial_imports_neither_the_qp_stack_nor_scipy_interpolate():
+    # What the demo's workers and a VMC sweep's pay at start-up: the QP's solvers
+    # (qpsolvers, OSQP; ~0.15 s) load with the first QP set-up, scipy.interpolate (~0.4 s)
+    # with the first motion record (controllers.registry.qp_setup,
+    # rmp_pin.motion.recorded_ship_motion.cubic_spline).
+    code = (
+        "import sys\n"
+        "from rmp_pin.presets import default_sea_deck_motion\n"
+        "from validation.studies.demo import run_demo_task\n"
+        "from validation.studies.trials import run_trial\n"
+        "run_trial(default_sea_deck_motion(90.0, duration_s=2.0), model='rmp', duration_s=1.0)\n"
+        "print(','.join(m for m in ('qpsolvers', 'osqp', 'scipy.interpolate')"
+        " if m in sys.modules))\n"
+        "from controllers.registry import make_setup\n"
+        "make_setup('rmp', 'qp')\n"
+        "print('qpsolvers' in sys.modules)\n"
+    )
+    result = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    )
+    loaded, qp_loaded = result.stdout.rstrip("\n").split("\n")[-2:]
+    assert loaded == ""
+    assert qp_loaded == "True"
