@@ -245,8 +245,8 @@ def check_state(rmp: RmpModel, seed: int = 20122) -> tuple[NDArray[np.float64], 
     q_person[3:7] = hip / np.linalg.norm(hip)
     v_person = rng.normal(size=9)
     if hasattr(rmp, "locked_velocity_index"):
-        v_person[rmp.locked_velocity_index - NV_DECK] = 0.0
-        q_person[1] = 0.0
+        locked = rmp.locked_velocity_index - NV_DECK  # an ankle axis: q and v indices agree
+        v_person[locked] = q_person[locked] = 0.0
     return (
         rng.normal(size=3),
         rotation,

@@ -59,9 +59,8 @@ def _random_state(rmp, rng):
     q[3:7] = hip if rng.random() < 0.5 else -hip  # both signs of the quaternion
     q[7:10] = rng.uniform(*p.mass_distance_range_m, size=3)
     v = rng.normal(scale=0.5, size=9)
-    if hasattr(rmp, "locked_velocity_index"):
-        q[1] = 0.0
-        v[rmp.locked_velocity_index - 6] = 0.0
+    if hasattr(rmp, "locked_velocity_index"):  # the welded ankle roll: q and v index 0
+        v[rmp.locked_velocity_index - 6] = q[rmp.locked_velocity_index - 6] = 0.0
     rotation = Rotation.from_rotvec(rng.normal(scale=0.2, size=3)).as_matrix()
     return (
         rng.normal(scale=5.0, size=3),
