@@ -34,6 +34,7 @@ from rmp_pin.person.parameters import RmpParameters
 
 __all__ = ["MODEL_NAMES", "SETUP_FACTORIES", "Setup", "make_setup", "model_parameters"]
 
+
 def qp_setup(model: str, parameters: RmpParameters) -> Setup:
     """:func:`controllers.qp.setups.qp_setup`, imported on first use.
 

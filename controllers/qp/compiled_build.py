@@ -43,7 +43,7 @@ from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
 from controllers.qp.osqp_workspace import OSQP_INFTY
-from controllers.qp.qp_formulation import QpFormulation
+from controllers.qp.qp_formulation import QpFormulation, state_of
 from rmp_pin.controller import Observation
 from rmp_pin.dynamics.kernel import describe_joints, twin_module
 from rmp_pin.exceptions import SimulationError
@@ -126,19 +126,7 @@ class CompiledQpBuild:
             reference strategy singular, 3: data not finite): the Python build then
             raises, or the workspace refuses, in the same case.
         """
-        deck = observation.deck
-        return int(
-            self._builder.build(
-                deck.position_foot_in_world,
-                deck.rotation_foot_to_world,
-                deck.velocity_foot_local,
-                deck.acceleration_foot_local,
-                observation.q_person,
-                observation.v_person,
-                float(cop_desired[0]),
-                float(cop_desired[1]),
-            )
-        )
+        return self.build_state(*state_of(observation), cop_desired)
 
     def build_state(
         self,

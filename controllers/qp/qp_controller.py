@@ -101,7 +101,7 @@ from numpy.typing import NDArray
 
 from controllers.qp.compiled_build import BUILD_OK, CompiledQpBuild
 from controllers.qp.osqp_workspace import OsqpWorkspace
-from controllers.qp.qp_formulation import COP_ROWS, BalanceQp, QpFormulation
+from controllers.qp.qp_formulation import COP_ROWS, BalanceQp, QpFormulation, state_of
 from controllers.qp.qp_settings import QpSettings
 from rmp_pin.controller import Command, Controller, Observation
 from rmp_pin.dynamics import kernel
@@ -138,30 +138,6 @@ STEP_LOG_COLUMNS: dict[str, str] = {
     "solve_status": "string",
     "solve_time_us": "float64",
 }
-
-
-def _state_of(
-    observation: Observation,
-) -> tuple[
-    RmpModel,
-    NDArray[np.float64],
-    NDArray[np.float64],
-    NDArray[np.float64],
-    NDArray[np.float64],
-    NDArray[np.float64],
-    NDArray[np.float64],
-]:
-    """The arguments of ``QpFormulation.build_state`` but the COP, from an observation."""
-    deck = observation.deck
-    return (
-        observation.rmp,
-        deck.position_foot_in_world,
-        deck.rotation_foot_to_world,
-        deck.velocity_foot_local,
-        deck.acceleration_foot_local,
-        observation.q_person,
-        observation.v_person,
-    )
 
 
 def solver_settings(solver: str) -> dict[str, Any]:
@@ -404,11 +380,13 @@ class QpBalanceController(Controller):
             if compiled is not None:
                 tau, status = self._solve_compiled(compiled)
             else:
-                qp = self.formulation.build_state(*_state_of(observation), cop_des)
+                qp = self.formulation.build_state(observation.rmp, *state_of(observation), cop_des)
                 tau, status = self._solve(qp.condensed_problem())
             if tau is None:
                 if qp is None:  # the relaxed retry (rare) is built in Python
-                    qp = self.formulation.build_state(*_state_of(observation), cop_des)
+                    qp = self.formulation.build_state(
+                        observation.rmp, *state_of(observation), cop_des
+                    )
                 tau, detail = self._solve_relaxed(observation, qp, status.split(":")[0])
                 if tau is not None:
                     status = "relaxed"

@@ -287,6 +287,35 @@ class QpGains:
             )
 
 
+#: What :meth:`QpFormulation.build_state` takes besides the model and the COP
+#: (:func:`state_of`).
+QpState = tuple[
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+    NDArray[np.float64],
+]
+
+
+def state_of(observation: Observation) -> QpState:
+    """What :meth:`QpFormulation.build_state` reads of an observation, in its order.
+
+    The foot frame's pose in the world (position, rotation), its local velocity and
+    acceleration ``[linear, angular]``, and the person's ``q`` and ``v``.
+    """
+    deck = observation.deck
+    return (
+        deck.position_foot_in_world,
+        deck.rotation_foot_to_world,
+        deck.velocity_foot_local,
+        deck.acceleration_foot_local,
+        observation.q_person,
+        observation.v_person,
+    )
+
+
 def hip_rotation_vector(quaternion_xyzw: NDArray[np.float64]) -> NDArray[np.float64]:
     """Rotation vector of the trunk relative to the leg, small-angle form ``2 sign(w) xyz``."""
     w = float(quaternion_xyzw[3])
@@ -503,16 +532,8 @@ class QpFormulation:
             numpy.linalg.LinAlgError: The mass matrix is not positive definite or the
                 reference strategy's equations are singular (the controller catches it).
         """
-        deck = observation.deck
         return self.build_state(
-            observation.rmp,
-            deck.position_foot_in_world,
-            deck.rotation_foot_to_world,
-            deck.velocity_foot_local,
-            deck.acceleration_foot_local,
-            observation.q_person,
-            observation.v_person,
-            self.cop_desired(observation),
+            observation.rmp, *state_of(observation), self.cop_desired(observation)
         )
 
     def build_state(
