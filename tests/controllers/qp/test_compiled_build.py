@@ -187,13 +187,17 @@ def _recorded_observations(model: str, duration_s: float):
     return observations, setup
 
 
-@pytest.mark.parametrize("model", MODELS)
-def test_each_step_agrees_with_the_python_build_to_the_solver_tolerance(model):
+@pytest.mark.parametrize(
+    ("model", "solver"), [*((m, "osqp") for m in MODELS), ("rmp", "daqp"), ("ip", "daqp")]
+)
+def test_each_step_agrees_with_the_python_build_to_the_solver_tolerance(model, solver):
     """The same observations to both builds, warm-started alike: torques to OSQP's
-    tolerance, the COP to its 1e-6-m tolerance, and the same status and strategy."""
+    tolerance, the COP to its 1e-6-m tolerance, and the same status and strategy. With
+    another backend (DAQP, through qpsolvers) the compiled build's problem too."""
     observations, setup = _recorded_observations(model, 20.0)
     base = _qp_controller(setup)
     kwargs = {f: getattr(base.settings, f) for f in ("use_hip", "frontal_ankle_locked")}
+    kwargs["solver"] = solver
     compiled = QpBalanceController(base.parameters, QpSettings(**kwargs))
     python = QpBalanceController(base.parameters, QpSettings(matrix_build="python", **kwargs))
     tau_worst = cop_worst = 0.0
@@ -211,7 +215,7 @@ def test_each_step_agrees_with_the_python_build_to_the_solver_tolerance(model):
     assert compiled.matrix_build_used() == "compiled"
     assert python.matrix_build_used() == "python"
     assert len(observations) >= 2001
-    print(f"{model}: largest torque difference {tau_worst:.2e}, COP {cop_worst:.2e}")
+    print(f"{model}, {solver}: largest torque difference {tau_worst:.2e}, COP {cop_worst:.2e}")
     assert tau_worst <= 1e-3, tau_worst  # N·m, N: OSQP's eps_abs 1e-6 on rows of ~1e3
     assert cop_worst <= 1e-6, cop_worst
 
