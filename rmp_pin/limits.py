@@ -191,6 +191,13 @@ DECK_POINT = Limit(
     "deck_point_m", "m", -500.0, 500.0, "each coordinate: a point on the longest ship"
 )
 STANCE = Limit("stance_deg", "deg", -360.0, 360.0, "our choice: an angle within one turn")
+SENSOR_MOUNT_ANGLE = Limit(
+    "sensor_rotation_deg",
+    "deg",
+    -180.0,
+    180.0,
+    "each z-y-x Euler angle of a sensor's axes in the ship's (pitch within ±90°)",
+)
 RECORD_TIME = Limit(
     "record_time_s",
     "s",

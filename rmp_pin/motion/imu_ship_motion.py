@@ -23,7 +23,8 @@ column                   unit        meaning
 ``acc_y_…``, ``acc_z_…``             ``g`` meaning :data:`~rmp_pin.constants.STANDARD_GRAVITY_MPS2`
 =======================  ==========  ======================================================
 
-Frames and signs. The sensor's axes are the ship's (mounted aligned with the hull).
+Frames and signs. The sensor's axes are the ship's (mounted aligned with the hull)
+unless a mounting rotation is given (*Mounting*, below).
 ``convention="z-up"``: x bow, y port, z up (:mod:`rmp_pin.motion.ship_motion`).
 ``convention="ned"``: x forward, y starboard, z down, aerospace Euler angles; converted
 on reading by the rotation ``C = diag(1, −1, −1)`` (as displacement records,
@@ -34,6 +35,17 @@ rest reads ``+9.81 m/s²`` along the axis that points **up** (z-up: ``acc_z = +9
 NED: ``acc_z = −9.81``). A record whose mean upward specific force is not within
 :data:`GRAVITY_CHECK_FRACTION` of ``g`` is refused, with a hint (g instead of m/s²,
 or a sensor logging ``a + g``, the opposite sign).
+
+Mounting. A sensor mounted rotated relative to the hull is read with
+``sensor_rotation_deg = (roll, pitch, yaw)``: the z-y-x Euler angles of the sensor's
+axes in the ship's, ``M = Rz(yaw) Ry(pitch) Rx(roll)`` (a sensor vector ``u`` is ``M u``
+in ship axes; z-up ship axes, after the ``convention``'s conversion). Its log is then
+turned into the ship's before anything else: the gyros ``ω = M ω_s`` and the
+accelerometers ``f = M f_s``, and the orientation ``R = R_s Mᵀ`` (``R_s`` the sensor's
+attitude as logged, ``R`` the ship's), whose z-y-x angles replace the logged ones (yaw
+unwrapped). The gravity check is unchanged by it (``R₃· f = R_s₃· f_s``). A mounting
+rotation matters most for the angles: 5° of yaw misalignment puts ``sin 5° ≈ 9 %`` of the
+roll into the pitch.
 
 Dynamics. With ``R`` from the angles, ``ω`` from the gyros (or the angles), ``ω̇`` the
 time derivative of the low-passed ``ω`` spline, the sensor point's acceleration in ship
@@ -56,6 +68,7 @@ so the classical acceleration is the measured one), and the metadata say
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any, ClassVar
@@ -67,7 +80,13 @@ from scipy.spatial.transform import Rotation
 
 from rmp_pin.constants import STANDARD_GRAVITY_MPS2
 from rmp_pin.exceptions import ParameterError
-from rmp_pin.limits import RECORD_ANGULAR_RATE, RECORD_SPECIFIC_FORCE, RECORD_TIME, Limit
+from rmp_pin.limits import (
+    RECORD_ANGULAR_RATE,
+    RECORD_ROLL_PITCH,
+    RECORD_SPECIFIC_FORCE,
+    RECORD_TIME,
+    Limit,
+)
 from rmp_pin.motion.column_map import ANGLE_UNITS as ANGLE_FACTORS
 from rmp_pin.motion.column_map import FORCE_UNITS, RATE_UNITS
 from rmp_pin.motion.deck_motion import (
@@ -252,6 +271,8 @@ class ImuShipMotion(SampledRecord, ShipMotion):
         angular_velocity_in_ship: Gyros, ship axes [rad/s], (m, 3); ``None``: derived
             from the angles.
         sensor_point_in_ship_m: Where the sensor is, ship coordinates [m].
+        sensor_rotation_deg: The sensor's axes in the ship's as read (module docstring,
+            *Mounting*) [deg]; the arrays above are already in ship axes.
         gravity_mps2: Magnitude of gravity used in ``a = f + g`` [m/s²].
         source: Where the record came from.
         convention: ``"z-up"`` or ``"ned"``, as read.
@@ -268,6 +289,7 @@ class ImuShipMotion(SampledRecord, ShipMotion):
     specific_force_in_ship: NDArray[np.float64]
     angular_velocity_in_ship: NDArray[np.float64] | None = None
     sensor_point_in_ship_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    sensor_rotation_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)
     gravity_mps2: float = STANDARD_GRAVITY_MPS2
     source: str = "<arrays>"
     convention: str = "z-up"
@@ -307,6 +329,12 @@ class ImuShipMotion(SampledRecord, ShipMotion):
                 "sensor_point_in_ship_m", self.sensor_point_in_ship_m, "3 finite values", _OWNER
             )
         object.__setattr__(self, "sensor_point_in_ship_m", tuple(float(x) for x in point))
+        rotation = np.asarray(self.sensor_rotation_deg, dtype=float)
+        if rotation.shape != (3,) or not np.all(np.isfinite(rotation)):
+            raise ParameterError(
+                "sensor_rotation_deg", self.sensor_rotation_deg, "3 finite angles [deg]", _OWNER
+            )
+        object.__setattr__(self, "sensor_rotation_deg", tuple(float(x) for x in rotation))
         t.flags.writeable = False
         object.__setattr__(self, "time_s", t)
         if self.n_samples == 0:
@@ -332,6 +360,7 @@ class ImuShipMotion(SampledRecord, ShipMotion):
         max_gap_s: float = DEFAULT_MAX_GAP_S,
         source: str = "<DataFrame>",
         keep_s: float | None = None,
+        sensor_rotation_deg: tuple[float, float, float] = (0.0, 0.0, 0.0),
     ) -> ImuShipMotion:
         """Read an inertial record from a DataFrame in the module's schema (not modified).
 
@@ -343,12 +372,16 @@ class ImuShipMotion(SampledRecord, ShipMotion):
             max_gap_s: Largest allowed interval between samples [s].
             source: Name used in messages and :meth:`describe`.
             keep_s: Seconds from the first sample that will be used [s], or ``None``.
+            sensor_rotation_deg: The sensor's axes in the ship's, z-y-x Euler angles
+                (roll, pitch, yaw) [deg] (module docstring, *Mounting*).
 
         Raises:
             InputDataError: The table breaks the schema (names source, row and column).
             ParameterError: An option is out of range.
         """
-        options = _Options(convention, lowpass_hz, max_gap_s, keep_s, sensor_point_in_ship_m)
+        options = _Options(
+            convention, lowpass_hz, max_gap_s, keep_s, sensor_point_in_ship_m, sensor_rotation_deg
+        )
         return cls._from_columns(*_frame_table(df, source), options)
 
     @classmethod
@@ -361,9 +394,12 @@ class ImuShipMotion(SampledRecord, ShipMotion):
         lowpass_hz: float | None = DEFAULT_LOWPASS_HZ,
         max_gap_s: float = DEFAULT_MAX_GAP_S,
         keep_s: float | None = None,
+        sensor_rotation_deg: tuple[float, float, float] = (0.0, 0.0, 0.0),
     ) -> ImuShipMotion:
         """Read an inertial record from a CSV file (see :meth:`from_dataframe`)."""
-        options = _Options(convention, lowpass_hz, max_gap_s, keep_s, sensor_point_in_ship_m)
+        options = _Options(
+            convention, lowpass_hz, max_gap_s, keep_s, sensor_point_in_ship_m, sensor_rotation_deg
+        )
         options.check()
         return cls._from_columns(*_csv_table(path, ImuColumns.of), options)
 
@@ -382,7 +418,8 @@ class ImuShipMotion(SampledRecord, ShipMotion):
             raise where.error(f"{n_rows} sample(s): a record needs at least {MIN_SAMPLES}")
         time_s = _numeric_column(table[TIME_COLUMN], TIME_COLUMN, where, RECORD_TIME)
         _check_times(time_s, options.max_gap_s, where)
-        angles = _read_orientation(layout, table, where)
+        mounted = any(options.sensor_rotation_deg)
+        angles = _read_orientation(layout, table, where, check=not mounted)
         rates = None
         if layout.rates is not None:
             assert layout.rate_unit is not None
@@ -404,6 +441,11 @@ class ImuShipMotion(SampledRecord, ShipMotion):
             angles = angles * _NED_BODY_SIGN
             forces = forces * _NED_BODY_SIGN
             rates = None if rates is None else rates * _NED_BODY_SIGN
+        if mounted:
+            angles, forces, rates = _to_ship_axes(
+                options.sensor_rotation_deg, angles, forces, rates
+            )
+            _check_mounted_angles(angles, layout, options.sensor_rotation_deg, where)
         angles[:, 2] = np.unwrap(angles[:, 2])
         _check_gravity(angles, forces, layout, options.convention, where)
         raw = np.hstack([angles, forces] + ([] if rates is None else [rates]))
@@ -429,6 +471,7 @@ class ImuShipMotion(SampledRecord, ShipMotion):
             channels[:, 3:6],
             None if rates is None else channels[:, 6:9],
             sensor_point_in_ship_m=options.sensor_point_in_ship_m,
+            sensor_rotation_deg=options.sensor_rotation_deg,
             source=where.source,
             convention=options.convention,
             lowpass_hz=options.lowpass_hz,
@@ -510,6 +553,7 @@ class ImuShipMotion(SampledRecord, ShipMotion):
             "convention": self.convention,
             "units": dict(self.units),
             "sensor_point_in_ship_m": list(self.sensor_point_in_ship_m),
+            "sensor_rotation_deg": list(self.sensor_rotation_deg),
             "gravity_mps2": self.gravity_mps2,
             "dynamics_from": "accelerations: orientation, angular rates and specific force "
             "(no double integration)",
@@ -527,6 +571,54 @@ class ImuShipMotion(SampledRecord, ShipMotion):
         }
 
 
+def mounting_rotation(sensor_rotation_deg: tuple[float, float, float]) -> NDArray[np.float64]:
+    """``M = Rz(yaw) Ry(pitch) Rx(roll)``: sensor axes to ship axes (module docstring)."""
+    roll, pitch, yaw = (np.array([math.radians(x)]) for x in sensor_rotation_deg)
+    return euler_zyx_to_rotation(roll, pitch, yaw)[0]
+
+
+def _to_ship_axes(
+    sensor_rotation_deg: tuple[float, float, float],
+    angles: NDArray[np.float64],
+    forces: NDArray[np.float64],
+    rates: NDArray[np.float64] | None,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64] | None]:
+    """A rotated sensor's angles, specific forces and rates turned into the ship's.
+
+    ``R = R_s Mᵀ``, ``f = M f_s``, ``ω = M ω_s`` (module docstring, *Mounting*); rows are
+    samples, so a vector ``M u`` is the row ``u Mᵀ``.
+    """
+    mount = mounting_rotation(sensor_rotation_deg)
+    attitude = euler_zyx_to_rotation(angles[:, 0], angles[:, 1], angles[:, 2]) @ mount.T
+    ypr = Rotation.from_matrix(attitude).as_euler("ZYX")
+    ship_angles = np.ascontiguousarray(ypr[:, ::-1])
+    return ship_angles, forces @ mount.T, None if rates is None else rates @ mount.T
+
+
+def _check_mounted_angles(
+    ship_angles: NDArray[np.float64],
+    layout: ImuColumns,
+    sensor_rotation_deg: tuple[float, float, float],
+    where: _Where,
+) -> None:
+    """Refuse a ship roll or pitch (after the mounting) that no ship survives."""
+    limit = RECORD_ROLL_PITCH
+    for i, angle in enumerate(("roll", "pitch")):
+        beyond = np.flatnonzero(np.abs(ship_angles[:, i]) > limit.maximum)
+        if beyond.size:
+            row = int(beyond[0])
+            column = layout.angles[i] if layout.angles is not None else QUATERNION_COLUMNS[0]
+            raise where.error(
+                f"the ship's {angle} is {np.rad2deg(ship_angles[row, i]):.3g}° once the "
+                f"sensor's attitude is turned by its mounting (roll, pitch, yaw) = "
+                f"{sensor_rotation_deg} deg: beyond ±{np.rad2deg(limit.maximum):.0f}°, "
+                f"{limit.reason}; check the mounting angles (the sensor's axes in the "
+                "ship's, z-y-x) and the angle columns' unit",
+                row=row,
+                column=column,
+            )
+
+
 def _force_limit(unit: str) -> Limit:
     """:data:`RECORD_SPECIFIC_FORCE` in the column's unit."""
     factor = FORCE_UNITS[unit]
@@ -535,9 +627,14 @@ def _force_limit(unit: str) -> Limit:
 
 
 def _read_orientation(
-    layout: ImuColumns, table: dict[Any, Column], where: _Where
+    layout: ImuColumns, table: dict[Any, Column], where: _Where, *, check: bool = True
 ) -> NDArray[np.float64]:
-    """Roll, pitch, yaw [rad] (as read, before the convention), from angles or quaternion."""
+    """Roll, pitch, yaw [rad] (as read, before the convention), from angles or quaternion.
+
+    ``check``: refuse angles no ship's attitude has (``False`` for a sensor mounted
+    rotated, whose own attitude may be anything: :func:`_check_mounted_angles` checks the
+    ship's).
+    """
     if layout.angles is None:
         quat = np.stack([_numeric_column(table[c], c, where) for c in QUATERNION_COLUMNS], -1)
         norm = np.linalg.norm(quat, axis=1)
@@ -557,7 +654,8 @@ def _read_orientation(
         zip(ANGULAR_DOFS, layout.angles, layout.angle_units, strict=True)
     ):
         values = _numeric_column(table[column], column, where)
-        _check_angle(angle, column, unit, values, where)
+        if check:
+            _check_angle(angle, column, unit, values, where)
         angles[:, i] = values * ANGLE_FACTORS[unit]
     return angles
 
@@ -668,13 +766,15 @@ def simulated_imu_log(
     time_s: ArrayLike,
     noise: ImuNoise | None = None,
     seed: int = 0,
+    sensor_rotation_deg: tuple[float, float, float] = (0.0, 0.0, 0.0),
 ) -> pd.DataFrame:
     """The log an inertial sensor at ``sensor_point_in_ship_m`` would record (z-up schema).
 
     From the ship motion's exact derivatives: ``R``, ``ω``, ``ω̇`` from the Euler angles,
-    the sensor point's acceleration by rigid-body kinematics and ``f = a − Rᵀ g``; then
-    ``noise`` (default :class:`ImuNoise`; ``ImuNoise(0, 0, 0, 0, 0, 0)`` for none) with
-    a seeded generator.
+    the sensor point's acceleration by rigid-body kinematics and ``f = a − Rᵀ g``; then,
+    for a sensor mounted rotated (``sensor_rotation_deg``, module docstring *Mounting*),
+    its own attitude ``R M``, rates ``Mᵀ ω`` and forces ``Mᵀ f``; then ``noise`` (default
+    :class:`ImuNoise`; ``ImuNoise(0, 0, 0, 0, 0, 0)`` for none) with a seeded generator.
 
     Returns:
         Columns ``time_s, roll_rad, pitch_rad, yaw_rad, rate_x_radps, rate_y_radps,
@@ -690,6 +790,12 @@ def simulated_imu_log(
         acc_origin, omega, omega_dot, np.asarray(sensor_point_in_ship_m, dtype=float)
     )
     force = acc_sensor + STANDARD_GRAVITY_MPS2 * rotation[:, 2, :]
+    if any(sensor_rotation_deg):
+        mount = mounting_rotation(sensor_rotation_deg)
+        ypr = Rotation.from_matrix(rotation @ mount).as_euler("ZYX")
+        angles = np.ascontiguousarray(ypr[:, ::-1])
+        angles[:, 2] = np.unwrap(angles[:, 2])
+        omega, force = omega @ mount, force @ mount  # rows: Mᵀ u is the row u M
     rng = np.random.default_rng(seed)
     n = len(disp.time_s)
     angle_bias = np.array([noise.angle_bias_rad, noise.angle_bias_rad, 0.0])

@@ -43,6 +43,7 @@ def read_record(
     max_gap_s: float = DEFAULT_MAX_GAP_S,
     keep_s: float | None = None,
     sensor_point_in_ship_m: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    sensor_rotation_deg: tuple[float, float, float] = (0.0, 0.0, 0.0),
 ) -> RecordedShipMotion | ImuShipMotion:
     """A motion record, read (module docstring).
 
@@ -57,6 +58,9 @@ def read_record(
         max_gap_s: Largest allowed interval between samples [s].
         keep_s: Seconds from the first sample that will be used [s], or ``None``.
         sensor_point_in_ship_m: The inertial sensor's (or the accelerometers') point [m].
+        sensor_rotation_deg: An inertial sensor's axes in the ship's, z-y-x Euler angles
+            (roll, pitch, yaw) [deg] (:mod:`rmp_pin.motion.imu_ship_motion`, *Mounting*);
+            ``kind="imu"`` only.
 
     Raises:
         InputDataError: The record breaks its schema or the map (names source, row and
@@ -68,8 +72,18 @@ def read_record(
     reader: type[RecordedShipMotion] | type[ImuShipMotion] = (
         RecordedShipMotion if kind == "displacement" else ImuShipMotion
     )
-    options = _Options(convention, lowpass_hz, max_gap_s, keep_s, sensor_point_in_ship_m)
+    options = _Options(
+        convention, lowpass_hz, max_gap_s, keep_s, sensor_point_in_ship_m, sensor_rotation_deg
+    )
     options.check()
+    if reader is RecordedShipMotion and any(sensor_rotation_deg):
+        raise ParameterError(
+            "sensor_rotation_deg",
+            sensor_rotation_deg,
+            "(0, 0, 0) for a displacement record (a mounting rotation is an inertial "
+            "sensor's: kind='imu')",
+            "read_record",
+        )
     is_file = not isinstance(data, pd.DataFrame)
     if column_map is None and missing_dof == "error":
         keywords: dict[str, Any] = {
@@ -79,6 +93,8 @@ def read_record(
             "keep_s": keep_s,
             "sensor_point_in_ship_m": sensor_point_in_ship_m,
         }
+        if reader is ImuShipMotion:
+            keywords["sensor_rotation_deg"] = sensor_rotation_deg
         if isinstance(data, pd.DataFrame):
             return reader.from_dataframe(data, **keywords)
         return reader.from_csv(data, **keywords)

@@ -411,6 +411,9 @@ class _Options:
     max_gap_s: float
     keep_s: float | None
     sensor_point_in_ship_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    #: An inertial sensor's axes relative to the ship's: z-y-x Euler angles (roll, pitch,
+    #: yaw) [deg] (:mod:`rmp_pin.motion.imu_ship_motion`, *Mounting*).
+    sensor_rotation_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     def check(self) -> None:
         if self.convention not in CONVENTIONS:
@@ -428,6 +431,20 @@ class _Options:
         if keep is not None and not (math.isfinite(keep) and keep > 0.0):
             raise ParameterError(
                 "keep_s", keep, "a finite span > 0 s, or None for the whole record", _OWNER
+            )
+        rotation = self.sensor_rotation_deg
+        if not (
+            len(rotation) == 3
+            and all(isinstance(x, (int, float)) and math.isfinite(x) for x in rotation)
+            and abs(rotation[0]) <= 180.0
+            and abs(rotation[1]) <= 90.0
+            and abs(rotation[2]) <= 180.0
+        ):
+            raise ParameterError(
+                "sensor_rotation_deg",
+                rotation,
+                "roll, pitch, yaw [deg]: |roll| <= 180, |pitch| <= 90, |yaw| <= 180",
+                _OWNER,
             )
 
 

@@ -6,6 +6,8 @@ Every command that reads a motion record (``simulate``, ``compare``, ``demo``) t
   (:mod:`rmp_pin.motion.recorded_ship_motion`) or an inertial sensor's log
   (:mod:`rmp_pin.motion.imu_ship_motion`); ``--sensor-point-m X,Y,Z`` where the sensor
   (or a displacement record's accelerometers) sits, ship coordinates [m];
+  ``--sensor-rotation-deg R,P,Y`` how an inertial sensor is mounted, its axes in the
+  ship's (z-y-x Euler angles; :mod:`rmp_pin.motion.imu_ship_motion`, *Mounting*);
 * ``--columns 'SOURCE=TARGET,...'`` or ``--column-map FILE.toml|json`` — the log's own
   column names, units and signs (:mod:`rmp_pin.motion.column_map`); ``--missing-dof zero``
   for a record without some displacements;
@@ -26,18 +28,19 @@ from pathlib import Path
 from typing import Any
 
 from rmp_pin.exceptions import ParameterError
-from rmp_pin.limits import LOWPASS_CUTOFF
+from rmp_pin.limits import LOWPASS_CUTOFF, SENSOR_MOUNT_ANGLE
 from rmp_pin.motion.column_map import MISSING_DOF_CHOICES, ColumnMap
 from rmp_pin.motion.read_record import RECORD_KINDS, read_record
 from rmp_pin.motion.recorded_ship_motion import DEFAULT_LOWPASS_HZ
 from rmp_pin.motion.ship_motion import ShipMotion
-from validation.cli.flag_types import quantity_or_none
+from validation.cli.flag_types import numbers_in_range, quantity_or_none
 
 LOWPASS_FLAG = quantity_or_none(LOWPASS_CUTOFF)
 """The parser of ``--lowpass-hz``: a cut-off in :data:`~rmp_pin.limits.LOWPASS_CUTOFF`, or none."""
 _RECORD_FLAGS = (
     ("record", "--record", "displacement"),
     ("sensor_point_m", "--sensor-point-m", None),
+    ("sensor_rotation_deg", "--sensor-rotation-deg", None),
     ("columns", "--columns", None),
     ("column_map", "--column-map", None),
     ("missing_dof", "--missing-dof", "error"),
@@ -49,6 +52,7 @@ _OPTION_FLAGS = {
     "keep_s": "--duration",
     "convention": "--convention",
     "missing_dof": "--missing-dof",
+    "sensor_rotation_deg": "--sensor-rotation-deg",
 }
 """The flag that sets each reading option (an error names what the user typed)."""
 
@@ -69,6 +73,13 @@ def add_record_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="X,Y,Z",
         help="where the inertial sensor (or the record's accelerometers) is, ship "
         "coordinates [m] (default 0,0,0)",
+    )
+    group.add_argument(
+        "--sensor-rotation-deg",
+        default=None,
+        metavar="R,P,Y",
+        help="with --record imu: the sensor's axes in the ship's, z-y-x Euler angles roll, "
+        "pitch, yaw [deg] (default 0,0,0: mounted aligned with the hull)",
     )
     maps = group.add_mutually_exclusive_group()
     maps.add_argument(
@@ -128,6 +139,7 @@ def read_record_from_args(
             lowpass_hz=args.lowpass_hz,
             keep_s=duration_s,
             sensor_point_in_ship_m=point,
+            sensor_rotation_deg=_sensor_rotation(args),
         )
     except ParameterError as error:
         flag = _OPTION_FLAGS.get(error.field)
@@ -147,6 +159,20 @@ def read_record_from_args(
             f"{motion.start_s + motion.duration_s:g} s",
         )
     return motion
+
+
+def _sensor_rotation(args: argparse.Namespace) -> tuple[float, float, float]:
+    """``--sensor-rotation-deg``: three angles [deg]; only with ``--record imu``."""
+    text = getattr(args, "sensor_rotation_deg", None)
+    if text is None:
+        return (0.0, 0.0, 0.0)
+    flag = "--sensor-rotation-deg"
+    if args.record != "imu":
+        raise ParameterError(flag, text, "only with --record imu (an inertial sensor's mounting)")
+    values = numbers_in_range(text, flag, SENSOR_MOUNT_ANGLE)
+    if len(values) != 3:
+        raise ParameterError(flag, text, "three angles roll,pitch,yaw [deg], e.g. 0,0,5")
+    return (values[0], values[1], values[2])
 
 
 def record_summary_lines(deck: dict[str, Any], default_point: bool) -> list[str]:
@@ -185,6 +211,13 @@ def record_summary_lines(deck: dict[str, Any], default_point: bool) -> list[str]
         lines.append("variance kept    " + ", ".join(kept))
     if "dynamics_from" in ship:
         lines.append(f"dynamics from    {ship['dynamics_from']}")
+    rotation = ship.get("sensor_rotation_deg")
+    if rotation and any(rotation):
+        roll, pitch, yaw = rotation
+        lines.append(
+            f"sensor mounting  roll {roll:g}°, pitch {pitch:g}°, yaw {yaw:g}° (its axes in "
+            "the ship's, z-y-x)"
+        )
     mapping = ship.get("checks", {}).get("column_map")
     if mapping:
         lines.append(f"time unit        {mapping['time_unit']}")

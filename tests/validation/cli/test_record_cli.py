@@ -183,3 +183,67 @@ def test_tune_reads_its_records_with_the_lowpass_it_is_given(tmp_path: Path) -> 
     for cutoff in (None, 0.5):
         (trial,) = read_trials(tmp_path / "trials.csv", lowpass_hz=cutoff)
         assert trial.deck_motion.ship_motion.lowpass_hz == cutoff  # type: ignore[attr-defined]
+
+
+MOUNT = "4,-7,35"
+"""An inertial sensor turned 35° about the vertical and tilted (its axes in the ship's)."""
+
+
+@pytest.fixture(scope="module")
+def mounted_logs(tmp_path_factory):
+    """The built-in sea's noise-free 60-s IMU log, from an aligned and a rotated sensor."""
+    from rmp_pin.motion.imu_ship_motion import ImuNoise
+
+    folder = tmp_path_factory.mktemp("mounted")
+    sea = default_sea_ship_motion(duration_s=60.0, seed=2012)
+    times = np.arange(0.0, 60.0 + 1e-9, 0.01)
+    point = tuple(float(x) for x in SENSOR_POINT.split(","))
+    quiet = ImuNoise(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    simulated_imu_log(sea, point, times, quiet).to_csv(folder / "aligned.csv", index=False)
+    rotated = simulated_imu_log(sea, point, times, quiet, sensor_rotation_deg=(4.0, -7.0, 35.0))
+    rotated.to_csv(folder / "rotated.csv", index=False)
+    return folder
+
+
+def test_a_rotated_sensors_log_with_its_mounting_simulates_the_aligned_sensors_trial(
+    mounted_logs: Path, tmp_path: Path, capsys
+) -> None:
+    common = ["--record", "imu", f"--sensor-point-m={SENSOR_POINT}", f"--deck-point-m={LAB}"]
+    common += ["--duration", "40", "--model", "ip", "--no-progress"]
+    aligned = ["simulate", str(mounted_logs / "aligned.csv"), *common]
+    assert main([*aligned, "--out", str(tmp_path / "a")]) == 0
+    rotated = ["simulate", str(mounted_logs / "rotated.csv"), *common]
+    assert main([*rotated, f"--sensor-rotation-deg={MOUNT}", "--out", str(tmp_path / "r")]) == 0
+    assert "sensor mounting  roll 4°, pitch -7°, yaw 35°" in capsys.readouterr().out
+    a = pd.read_parquet(tmp_path / "a" / "timeseries.parquet")
+    r = pd.read_parquet(tmp_path / "r" / "timeseries.parquet")
+    np.testing.assert_allclose(r["q_ankle_pitch_rad"], a["q_ankle_pitch_rad"], rtol=0, atol=1e-7)
+    np.testing.assert_allclose(r["q_ankle_roll_rad"], a["q_ankle_roll_rad"], rtol=0, atol=1e-7)
+    metadata = json.loads((tmp_path / "r" / "metadata.json").read_text())
+    assert metadata["deck"]["ship_motion"]["sensor_rotation_deg"] == [4.0, -7.0, 35.0]
+
+
+@pytest.mark.parametrize(
+    ("extra", "expected"),
+    [
+        (["--record", "displacement", "--sensor-rotation-deg", "0,0,5"], "only with --record imu"),
+        (["--record", "imu", "--sensor-rotation-deg", "0,5"], "three angles"),
+        (["--record", "imu", "--sensor-rotation-deg", "0,95,0"], "pitch"),
+        (["--record", "imu", "--sensor-rotation-deg", "0,0,190"], "180"),
+    ],
+)
+def test_a_bad_sensor_rotation_exits_2_naming_the_flag_and_writes_nothing(
+    mounted_logs: Path, tmp_path: Path, capsys, extra, expected
+) -> None:
+    out = tmp_path / "t"
+    argv = ["simulate", str(mounted_logs / "rotated.csv"), *extra, "--duration", "5"]
+    assert main([*argv, "--out", str(out), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "--sensor-rotation-deg" in err and expected in err
+    assert not out.exists()
+
+
+def test_a_sensor_rotation_without_a_motion_file_is_refused(tmp_path: Path, capsys) -> None:
+    argv = ["simulate", "--deck", "sea", "--sensor-rotation-deg", "0,0,5", "--duration", "5"]
+    assert main([*argv, "--out", str(tmp_path / "t"), "--no-progress"]) == 2
+    assert "only with MOTION.csv" in capsys.readouterr().err
