@@ -79,12 +79,8 @@ def _detector_parameters(detector: MiiDetector | None) -> dict[str, float] | Non
     else:
         return None
     p: RmpParameters = detector.parameters
-    s = p.support
     return {
-        "x_min_m": s.x_min_m,
-        "x_max_m": s.x_max_m,
-        "y_min_m": s.y_min_m,
-        "y_max_m": s.y_max_m,
+        **p.support.edges(),
         "ankle_range_rad": p.ankle_range_rad,
         "leg_min_m": p.leg_range_m[0],
         "leg_max_m": p.leg_range_m[1],

@@ -78,6 +78,15 @@ class SupportRectangle:
         """Left edge [m]."""
         return self.half_width_m
 
+    def edges(self) -> dict[str, float]:
+        """``{"x_min_m", "x_max_m", "y_min_m", "y_max_m"}``: the edges by name [m]."""
+        return {
+            "x_min_m": self.x_min_m,
+            "x_max_m": self.x_max_m,
+            "y_min_m": self.y_min_m,
+            "y_max_m": self.y_max_m,
+        }
+
 
 @dataclass(frozen=True)
 class RmpParameters:
