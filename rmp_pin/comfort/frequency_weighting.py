@@ -20,11 +20,16 @@ The step is written with unit gain at high frequency: that normalisation reprodu
 standard's tabulated one-third-octave factors of ``W_f`` (peak 1.006 at 0.16 Hz;
 ``tests/rmp_pin/comfort/test_frequency_weighting.py`` checks all 24 bands from 0.02 to 4 Hz
 to 0.2 dB). The other normalisation (unit gain at low frequency) would be 8.2 dB
-(``(f6/f5)² = 2.56``) above every tabulated value. *Provenance (unconfirmed):* the
-parameters and the table are those of ISO 2631-1:1997 Annex A (Table A.2) and Table 3 as
-recalled; they were not checked against a printed copy of the standard when this was
-written. The test's agreement of the two, independent, sets (within 0.1 dB in 23 of 24
-bands) is the check of their consistency.
+(``(f6/f5)² = 2.56``) above every tabulated value. *Provenance:* the parameters and the
+table are those of ISO 2631-1:1997 Annex A (Table A.2) and Table 3 as recalled; neither
+was checked against a printed copy of the standard. **The nine parameters are
+corroborated** by an independent public implementation of BS 6841:1987's ``W_f`` (the
+same motion-sickness weighting; ``cseats/Footfall_app_data``,
+``footfall-data-master/matlab/bs6841bandlimit.m``, 2002: ``f = [0.08, 0.63, ∞, 0.25,
+0.0625, 0.1] Hz``, ``Q = [0.71, 0.86, 0.80, 0.80]``), read on 2026-12-16: every value
+agrees. **The one-third-octave table stays unconfirmed**; the test's agreement of the
+two independent sets (within 0.1 dB in 23 of 24 bands) is the check of their
+consistency.
 
 Time domain: each section is mapped to a digital biquad by the bilinear transform
 (:func:`scipy.signal.bilinear_zpk`, no pre-warping) and the record is filtered by
