@@ -113,9 +113,9 @@ class CompiledQpBuild:
         b = self._builder
         self.p_upper: NDArray[np.float64] = b.p_upper
         self.gradient: NDArray[np.float64] = b.gradient
-        self.a_full: NDArray[np.float64] = b.a_values(True)
-        self.lower_full: NDArray[np.float64] = b.osqp_lower(True)
-        self.upper_full: NDArray[np.float64] = b.osqp_upper(True)
+        self.a_full: NDArray[np.float64] = b.a_values
+        self.lower_full: NDArray[np.float64] = b.osqp_lower
+        self.upper_full: NDArray[np.float64] = b.osqp_upper
         self._check_against_python(formulation, rmp)
 
     def build(self, observation: Observation, cop_desired: NDArray[np.float64]) -> int:
@@ -167,15 +167,14 @@ class CompiledQpBuild:
         violation, margin, f_z, departure, cop_x, cop_y = self._builder.evaluate(tau)
         return violation, margin, f_z, departure, cop_x, cop_y
 
-    def problem(self, *, joint_ranges: bool = True) -> qpsolvers.Problem:
+    def problem(self) -> qpsolvers.Problem:
         """The last build's condensed problem for qpsolvers (copies of the arrays)."""
         b = self._builder
-        rows = slice(None) if joint_ranges else slice(0, 9)
         return qpsolvers.Problem(
             np.array(b.hessian),
             np.array(b.gradient),
-            np.array(b.inequality_matrix[rows]),
-            np.array(b.inequality_bound[rows]),
+            np.array(b.inequality_matrix),
+            np.array(b.inequality_bound),
             None,
             None,
             np.array(b.lower),
@@ -196,12 +195,9 @@ class CompiledQpBuild:
             "tau_reference": np.array(b.tau_reference),
             "hip_acceleration_lock": np.array(b.hip_acceleration_lock),
             "p_upper": np.array(b.p_upper),
-            "a_full": np.array(b.a_values(True)),
-            "lower_full": np.array(b.osqp_lower(True)),
-            "upper_full": np.array(b.osqp_upper(True)),
-            "a_relaxed": np.array(b.a_values(False)),
-            "lower_relaxed": np.array(b.osqp_lower(False)),
-            "upper_relaxed": np.array(b.osqp_upper(False)),
+            "a_full": np.array(b.a_values),
+            "lower_full": np.array(b.osqp_lower),
+            "upper_full": np.array(b.osqp_upper),
         }
 
     def _check_against_python(self, formulation: QpFormulation, rmp: RmpModel) -> None:
@@ -261,7 +257,6 @@ def differences_from_python(
     """
     qp = formulation.build_state(rmp, *state)
     problem = qp.condensed_problem()
-    relaxed = qp.condensed_problem(joint_ranges=False)
     got = compiled.arrays()
 
     def osqp_layout(prob: qpsolvers.Problem) -> tuple[NDArray[np.float64], ...]:
@@ -288,7 +283,6 @@ def differences_from_python(
         "p_upper": problem.P[rows[order], cols[order]],
     }
     want["a_full"], want["lower_full"], want["upper_full"] = osqp_layout(problem)
-    want["a_relaxed"], want["lower_relaxed"], want["upper_relaxed"] = osqp_layout(relaxed)
     out = {}
     for name, value in want.items():
         value = np.asarray(value, dtype=float)

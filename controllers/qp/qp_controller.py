@@ -191,8 +191,6 @@ class QpBalanceController(Controller):
         self._x: NDArray[np.float64] | None = None
         #: The compiled build of the last model stepped, or ``None`` (Python build).
         self._compiled: tuple[RmpModel, CompiledQpBuild | None] | None = None
-        #: The last solution of :meth:`_solve_compiled` and its evaluation.
-        self._evaluated: tuple[NDArray[np.float64], tuple[float, ...]] | None = None
 
     def reset(self) -> None:
         """Forget the warm start and the held command (the counts and the log stay).
@@ -288,10 +286,8 @@ class QpBalanceController(Controller):
         x = result.x
         if not result.found or not np.isfinite(x).all():
             return None, "failed"
-        evaluation = compiled.evaluate(x)
-        if evaluation[0] > self.settings.feasibility_tolerance:
+        if compiled.evaluate(x)[0] > self.settings.feasibility_tolerance:
             return None, "inaccurate"
-        self._evaluated = (x, evaluation)
         return x, "ok"
 
     def _solve_relaxed(
@@ -403,13 +399,7 @@ class QpBalanceController(Controller):
             self._x = tau
             self._tau = tau
             if compiled is not None:
-                evaluated = self._evaluated
-                evaluation = (
-                    evaluated[1]
-                    if evaluated is not None and evaluated[0] is tau
-                    else compiled.evaluate(tau)
-                )
-                _, margin_over_fz, f_z, hip_departure, cop_x, cop_y = evaluation
+                _, margin_over_fz, f_z, hip_departure, cop_x, cop_y = compiled.evaluate(tau)
             else:
                 assert qp is not None
                 z = qp.z_of(tau)

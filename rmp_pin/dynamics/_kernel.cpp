@@ -386,7 +386,7 @@ PYBIND11_MODULE(_rmp_pin_kernel, m) {
   m.doc() = "One control period of the RMP's dynamics in compiled code (see rmp_pin.dynamics.kernel).";
   m.attr("PINOCCHIO_VERSION") = PINOCCHIO_VERSION;
   // Bumped whenever this module's interface changes: rmp_pin.dynamics.kernel refuses another.
-  m.attr("INTERFACE_VERSION") = 5;
+  m.attr("INTERFACE_VERSION") = 6;
   m.attr("TWIN_COLUMNS") = Kernel::kTwinColumns;
   py::class_<twin::VmcTwin>(m, "VmcTwin")
       .def(py::init<const std::map<std::string, double>&>(), py::arg("parameters"))
@@ -465,12 +465,9 @@ PYBIND11_MODULE(_rmp_pin_kernel, m) {
            py::arg("cop_desired_x"), py::arg("cop_desired_y"))
       .def("evaluate", &QpBuilder::evaluate, py::arg("tau"))
       // Views of the builder's buffers (read-only; overwritten by the next build).
-      .def("a_values", &QpBuilder::a_values, py::arg("joint_ranges"),
-           py::return_value_policy::reference_internal)
-      .def("osqp_lower", &QpBuilder::osqp_lower, py::arg("joint_ranges"),
-           py::return_value_policy::reference_internal)
-      .def("osqp_upper", &QpBuilder::osqp_upper, py::arg("joint_ranges"),
-           py::return_value_policy::reference_internal)
+      .def_property_readonly("a_values", &QpBuilder::a_values)
+      .def_property_readonly("osqp_lower", &QpBuilder::osqp_lower)
+      .def_property_readonly("osqp_upper", &QpBuilder::osqp_upper)
       .def_property_readonly("p_upper", &QpBuilder::p_upper)
       .def_property_readonly("gradient", &QpBuilder::gradient)
       .def_property_readonly("hessian", &QpBuilder::hessian)

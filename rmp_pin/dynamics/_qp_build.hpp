@@ -36,7 +36,6 @@ namespace qp_build {
 constexpr int kNv = 9;       // person's velocity coordinates = torques
 constexpr int kNz = 15;      // z = [a (9), w (6)]
 constexpr int kNIneq = 27;   // COP (4), normal force (1), friction (4), joint ranges (18)
-constexpr int kNRelaxed = 9; // the relaxed problem keeps the first 9 inequality rows
 constexpr int kNUpper = kNv * (kNv + 1) / 2;
 
 using Vec = Eigen::VectorXd;
@@ -107,20 +106,15 @@ class QpBuilder {
     // The OSQP arrays' constant parts: the bound rows' identity in A, the inequality
     // rows' lower bound -inf (clamped to OSQP's infinity) and the torque bounds.
     a_full_values_.setZero(kNv * (kNIneq + kNv));
-    a_relaxed_values_.setZero(kNv * (kNRelaxed + kNv));
     for (int j = 0; j < kNv; ++j) {
       a_full_values_[j * (kNIneq + kNv) + kNIneq + j] = 1.0;
-      a_relaxed_values_[j * (kNRelaxed + kNv) + kNRelaxed + j] = 1.0;
     }
     l_full_.resize(kNIneq + kNv);
     u_full_.resize(kNIneq + kNv);
-    l_relaxed_.resize(kNRelaxed + kNv);
-    u_relaxed_.resize(kNRelaxed + kNv);
     l_full_.head<kNIneq>().setConstant(clamp(-std::numeric_limits<double>::infinity()));
-    l_relaxed_.head<kNRelaxed>().setConstant(clamp(-std::numeric_limits<double>::infinity()));
     for (int j = 0; j < kNv; ++j) {
-      l_full_[kNIneq + j] = l_relaxed_[kNRelaxed + j] = clamp(lower_[j]);
-      u_full_[kNIneq + j] = u_relaxed_[kNRelaxed + j] = clamp(upper_[j]);
+      l_full_[kNIneq + j] = clamp(lower_[j]);
+      u_full_[kNIneq + j] = clamp(upper_[j]);
     }
     p_upper_.setZero(kNUpper);
     gradient_.setZero(kNv);
@@ -179,7 +173,6 @@ class QpBuilder {
 
     // The reference strategy: T1 tau* = r1 (COP rows 0-1 on the wrench: -tau_y - x f_z,
     // tau_x - y f_z).
-    cop_desired_ << cop_desired_x, cop_desired_y;
     task_(0, kNv + 4) = -1.0;
     task_(0, kNv + 2) = -cop_desired_x;
     task_(1, kNv + 3) = 1.0;
@@ -222,12 +215,8 @@ class QpBuilder {
         total += p_upper_[k];
       }
       for (int i = 0; i < kNIneq; ++i) a_full_values_[j * (kNIneq + kNv) + i] = g_(i, j);
-      for (int i = 0; i < kNRelaxed; ++i) {
-        a_relaxed_values_[j * (kNRelaxed + kNv) + i] = g_(i, j);
-      }
     }
     for (int i = 0; i < kNIneq; ++i) u_full_[i] = clamp(h_[i]);
-    for (int i = 0; i < kNRelaxed; ++i) u_relaxed_[i] = clamp(h_[i]);
     total += gradient_.sum() + g_.sum() + u_full_.sum() + selection_.sum() + offset_.sum() +
              tau_reference_.sum();
     return std::isfinite(total) ? kOk : kNotFinite;
@@ -253,11 +242,10 @@ class QpBuilder {
   // Read-only views for Python (controllers/qp/compiled_build.py).
   const Vec& p_upper() const { return p_upper_; }
   const Vec& gradient() const { return gradient_; }
-  const Vec& a_values(bool joint_ranges) const {
-    return joint_ranges ? a_full_values_ : a_relaxed_values_;
-  }
-  const Vec& osqp_lower(bool joint_ranges) const { return joint_ranges ? l_full_ : l_relaxed_; }
-  const Vec& osqp_upper(bool joint_ranges) const { return joint_ranges ? u_full_ : u_relaxed_; }
+  // OSQP's arrays of the full problem (the controller builds the rare relaxed one in Python).
+  const Vec& a_values() const { return a_full_values_; }
+  const Vec& osqp_lower() const { return l_full_; }
+  const Vec& osqp_upper() const { return u_full_; }
   const Mat9& hessian() const { return hessian_; }
   const Mat27x9& inequality_matrix() const { return g_; }
   const Vec27& inequality_bound() const { return h_; }
@@ -286,11 +274,9 @@ class QpBuilder {
   Mat15x9 selection_;
   Vec9 tau_reference_;
   Eigen::Vector3d hip_lock_ = Eigen::Vector3d::Zero();
-  Eigen::Vector2d cop_desired_;
   Mat9 hessian_;
   Mat27x9 g_;
-  Vec p_upper_, gradient_, a_full_values_, a_relaxed_values_, l_full_, u_full_, l_relaxed_,
-      u_relaxed_;
+  Vec p_upper_, gradient_, a_full_values_, l_full_, u_full_;
 };
 
 }  // namespace qp_build

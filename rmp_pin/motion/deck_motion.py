@@ -24,6 +24,7 @@ differences in ``tests/test_deck_motion.py``).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
@@ -31,6 +32,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from rmp_pin.exceptions import ParameterError
 from rmp_pin.motion.ship_motion import ShipDisplacements, ShipMotion, TimeGrid
+
+if TYPE_CHECKING:
+    from scipy.spatial.transform import Rotation
 
 
 @dataclass(frozen=True)
@@ -129,6 +133,14 @@ def euler_zyx_to_rotation(
     out[..., 2, 1] = cp * sr
     out[..., 2, 2] = cp * cr
     return out
+
+
+def rotation_to_euler_zyx(rotation: Rotation) -> NDArray[np.float64]:
+    """The inverse of :func:`euler_zyx_to_rotation`: (roll, pitch, yaw) rows [rad], (n, 3).
+
+    Yaw in (−π, π] (unwrap it for a record), pitch in [−π/2, π/2].
+    """
+    return np.ascontiguousarray(rotation.as_euler("ZYX")[:, ::-1])
 
 
 def euler_zyx_body_rates(

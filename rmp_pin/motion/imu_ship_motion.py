@@ -97,6 +97,7 @@ from rmp_pin.motion.deck_motion import (
     euler_zyx_body_rates,
     euler_zyx_to_rotation,
     point_acceleration,
+    rotation_to_euler_zyx,
 )
 from rmp_pin.motion.record_checks import angle_warnings, filter_report
 from rmp_pin.motion.recorded_ship_motion import (
@@ -590,8 +591,7 @@ def _to_ship_axes(
     """
     mount = mounting_rotation(sensor_rotation_deg)
     attitude = euler_zyx_to_rotation(angles[:, 0], angles[:, 1], angles[:, 2]) @ mount.T
-    ypr = Rotation.from_matrix(attitude).as_euler("ZYX")
-    ship_angles = np.ascontiguousarray(ypr[:, ::-1])
+    ship_angles = rotation_to_euler_zyx(Rotation.from_matrix(attitude))
     return ship_angles, forces @ mount.T, None if rates is None else rates @ mount.T
 
 
@@ -647,8 +647,7 @@ def _read_orientation(
                 row=row,
                 column="quat_w",
             )
-        ypr = Rotation.from_quat(quat[:, [1, 2, 3, 0]]).as_euler("ZYX")
-        return np.ascontiguousarray(ypr[:, ::-1])
+        return rotation_to_euler_zyx(Rotation.from_quat(quat[:, [1, 2, 3, 0]]))
     angles = np.empty((len(table[TIME_COLUMN]), 3))
     for i, (angle, column, unit) in enumerate(
         zip(ANGULAR_DOFS, layout.angles, layout.angle_units, strict=True)
@@ -792,8 +791,7 @@ def simulated_imu_log(
     force = acc_sensor + STANDARD_GRAVITY_MPS2 * rotation[:, 2, :]
     if any(sensor_rotation_deg):
         mount = mounting_rotation(sensor_rotation_deg)
-        ypr = Rotation.from_matrix(rotation @ mount).as_euler("ZYX")
-        angles = np.ascontiguousarray(ypr[:, ::-1])
+        angles = rotation_to_euler_zyx(Rotation.from_matrix(rotation @ mount))
         angles[:, 2] = np.unwrap(angles[:, 2])
         omega, force = omega @ mount, force @ mount  # rows: Mᵀ u is the row u M
     rng = np.random.default_rng(seed)

@@ -9,12 +9,11 @@ from __future__ import annotations
 
 import socket
 
+import distributed  # the test extra installs it: a missing one fails, never skips
 import pytest
 
 import validation.studies.sweep as sweep_module
 from validation.cli.main import main
-
-pytest.importorskip("distributed")
 
 
 @pytest.fixture
@@ -60,7 +59,6 @@ def test_an_unreachable_scheduler_exits_2_naming_the_flag_and_writes_nothing(
 
 
 def test_a_reachable_scheduler_passes_the_check():
-    distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(
         n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None
     ) as cluster:
