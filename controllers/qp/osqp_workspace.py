@@ -42,7 +42,7 @@ import qpsolvers
 import scipy.sparse as spa
 from numpy.typing import NDArray
 
-__all__ = ["OsqpResult", "OsqpWorkspace"]
+__all__ = ["OSQP_INFTY", "OsqpResult", "OsqpWorkspace"]
 
 #: What the workspace calls on ``OSQP._solver``, osqp 1.x's compiled ``OSQPSolver``.
 _EXTENSION_METHODS = (
@@ -54,10 +54,9 @@ _EXTENSION_METHODS = (
     "solution",
 )
 
-#: OSQP's infinity: bounds beyond it are clamped to it (as ``OSQP.update`` does).
-_OSQP_INFTY = float(osqp.constant("OSQP_INFTY"))
-#: The public name of OSQP's infinity (the compiled QP build clamps to it too).
-OSQP_INFTY = _OSQP_INFTY
+#: OSQP's infinity: bounds beyond it are clamped to it (as ``OSQP.update`` does; the
+#: compiled QP build clamps to it too).
+OSQP_INFTY = float(osqp.constant("OSQP_INFTY"))
 _SOLVED = osqp.SolverStatus.OSQP_SOLVED
 
 
@@ -193,8 +192,8 @@ class OsqpWorkspace:
         if shape[3]:
             lower[end_eq:] = -np.inf if lb is None else lb
             upper[end_eq:] = np.inf if ub is None else ub
-        np.clip(lower, -_OSQP_INFTY, _OSQP_INFTY, out=lower)
-        np.clip(upper, -_OSQP_INFTY, _OSQP_INFTY, out=upper)
+        np.clip(lower, -OSQP_INFTY, OSQP_INFTY, out=lower)
+        np.clip(upper, -OSQP_INFTY, OSQP_INFTY, out=upper)
         rows, cols = self._triangle
         p_upper[:] = np.asarray(p_mat)[rows, cols]
         result = self.solve_data(p_upper, q, a_osqp.ravel(order="F"), lower, upper)
